@@ -14,8 +14,11 @@ feedback (so the data, and with it the stuff bits, change every step as in a run
    alternating the modes ``--repeats`` times; reported: the best and the median run, minus
    the replay loop's own cost (the same loop with no-op calls);
 3. both modes must deliver identical frames at identical times (checked);
-4. for reference: `frame_bits` of the same frames alone (incl. its loop), the part of the
-   cost that depends on the data and that no schedule cache can save.
+4. for reference: the bit counts of the same frames alone (incl. the loop), the part of the
+   cost that depends on the data and that no schedule cache can save -- the Python
+   `frame_bits` and its C twin (cosim/native/can_frames.c), which the bus uses when it can
+   be built; and the fast mode without the C helpers (``EXOCOSIM_NO_NATIVE``), in the same
+   repeats.
 
 Wall-clock numbers of this machine, measured in this one run (DESIGN.md: speed targets are
 benchmarks, not timed unit tests).  Target of the fast mode: <= 10 us per step for the bus.
@@ -30,6 +33,7 @@ import time
 import can
 
 from controller.gait_reference import GaitParams, hip_reference
+from cosim import native
 from cosim.can_bus import CanBus, frame_bits
 from cosim.can_nodes import CanRouter, ControllerNode, DriveNode, load_dbc
 
@@ -107,16 +111,32 @@ def replay(bus, steps: list[Step]) -> int:
     return time.perf_counter_ns() - t0
 
 
-def bit_counting(steps: list[Step]) -> int:
-    """Wall time [ns] of `frame_bits` for every frame: the data-dependent part that both modes
-    must do for every new frame (the data, and so the stuff bits, change every step)."""
+def bit_counting(steps: list[Step], c: bool) -> int:
+    """Wall time [ns] of the bit counts of every frame (Python `frame_bits` or its C twin): the
+    data-dependent part that both modes must do for every new frame (the data, and so the
+    stuff bits, change every step)."""
+    msg_bits = native.can_frames().msg_bits if c else None
     t0 = time.perf_counter_ns()
     for _, first, _, cmds, _ in steps:
-        for m in first:
-            frame_bits(m.arbitration_id, m.data)
-        for m in cmds:
-            frame_bits(m.arbitration_id, m.data)
+        for m in first + cmds:
+            if msg_bits is None:
+                frame_bits(m.arbitration_id, m.data)
+            else:
+                msg_bits(m)
     return time.perf_counter_ns() - t0
+
+
+def make_bus(mode: str) -> CanBus:
+    """A bus of the mode; "fast, no C" is the fast mode with the Python paths only."""
+    if mode != "fast, no C":
+        return CanBus(fidelity=mode)
+    saved = dict(native._MODULES)
+    native._MODULES["can_frames"] = None
+    try:
+        return CanBus(fidelity="fast")
+    finally:
+        native._MODULES.clear()
+        native._MODULES.update(saved)
 
 
 class _NoBus:
@@ -138,15 +158,19 @@ def main() -> None:
     args = ap.parse_args()
     n = args.steps
     steps, codec = lipe_traffic(n)
-    times: dict[str, list[float]] = {"exact": [], "fast": []}
+    has_c = native.can_frames() is not None
+    modes = ("exact", "fast", "fast, no C") if has_c else ("exact", "fast")
+    times: dict[str, list[float]] = {m: [] for m in modes}
     loop = min(replay(_NoBus(), steps) for _ in range(3)) / n / 1e3
     hit_rate = 0.0
-    bits_us: list[float] = []
+    bits_us: dict[str, list[float]] = {"Python": [], "C": []}
     for _ in range(args.repeats):
-        bits_us.append(bit_counting(steps) / n / 1e3)
+        bits_us["Python"].append(bit_counting(steps, False) / n / 1e3)
+        if has_c:
+            bits_us["C"].append(bit_counting(steps, True) / n / 1e3)
         delivered = {}
-        for mode in ("exact", "fast"):
-            bus = CanBus(fidelity=mode)
+        for mode in modes:
+            bus = make_bus(mode)
             copies = fresh(steps)
             wall = replay(bus, copies)
             times[mode].append(wall / n / 1e3 - loop)
@@ -154,20 +178,25 @@ def main() -> None:
             delivered[mode] = (stamps, bus.bits_transmitted, bus.message_stats())
             if mode == "fast":
                 hit_rate = bus.cache_hit_rate
-        assert delivered["exact"] == delivered["fast"], "fast and exact modes differ"
+        for mode in modes[1:]:
+            assert delivered["exact"] == delivered[mode], f"{mode} and exact modes differ"
     print(f"LIPE traffic, {n} steps of 1 ms (SYNC + 2 feedback + 2 commands per step), 1 Mbit/s")
     print(f"replay loop overhead {loop:.2f} us/step (subtracted)")
+    c = "with the C helpers" if has_c else "Python only: the C helpers could not be built"
+    print(f"bus bit counts {c}")
     best = {m: min(v) for m, v in times.items()}
     med = {m: statistics.median(v) for m, v in times.items()}
-    for mode in ("exact", "fast"):
-        print(f"  {mode:5s} bus : best {best[mode]:6.2f} us/step  median {med[mode]:6.2f} us/step")
+    for mode in modes:
+        print(f"  {mode:10s} bus : best {best[mode]:6.2f}  median {med[mode]:6.2f} us/step")
     print(f"  ratio exact / fast: best {best['exact'] / best['fast']:.2f}  "
           f"median {med['exact'] / med['fast']:.2f}")  # fmt: skip
     print(f"  fast-mode cache hit rate {hit_rate:.4f} (advances replayed from the cache)")
-    print(
-        f"  of which bit counting (frame_bits of the 5 frames, in both modes): "
-        f"best {min(bits_us):.2f}  median {statistics.median(bits_us):.2f} us/step"
-    )
+    for lang, v in bits_us.items():
+        if v:
+            print(
+                f"  bit counts of the 5 frames alone, {lang:6s}: "
+                f"best {min(v):.2f}  median {statistics.median(v):.2f} us/step"
+            )
     for key, us in codec.items():
         print(f"  for context, nodes {key}: {us:.2f} us/step")
     target = "met" if med["fast"] <= 10.0 else "NOT met"

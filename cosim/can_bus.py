@@ -45,7 +45,6 @@ part in the arbitration at ``t``.  Sending or advancing into the past raises Val
 
 from __future__ import annotations
 
-import ctypes
 import heapq
 import struct
 from collections.abc import Callable, Iterable
@@ -53,15 +52,13 @@ from dataclasses import dataclass
 
 import can
 
-from cosim.native import can_bits
+from cosim.native import can_frames
 
 CRC15_POLY = 0x4599  # x^15 + x^14 + x^10 + x^8 + x^7 + x^4 + x^3 + 1 (ISO 11898-1)
 # SOF..data field + CRC delimiter, ACK slot, ACK delimiter, EOF(7), IFS(3) = 13 bits trailer.
 _TRAILER_BITS = 1 + 1 + 1 + 7 + 3
 _TRAILER = "1" * _TRAILER_BITS  # all recessive, never stuffed
 NS_PER_S = 1_000_000_000
-_NATIVE_BATCH = 64  # frames per batch counted in C; more: the Python path
-_PACK_STD8 = struct.Struct("<HB8s").pack_into  # cosim/native/can_bits.c record
 
 
 # --------------------------------------------------------------------------------------------
@@ -551,6 +548,10 @@ class CanBus:
       statistic are identical (tests/cosim/test_can_modes.py).  ``frame_bits_fn`` must then
       be a pure function of the frame (it is called once per frame at ``send``); at most
       ``pattern_cache_size`` patterns are stored (then new patterns just run exact).
+
+    With the default timing the bit counts (both modes) and the fast mode's ``send`` run in
+    C when the helper extension builds (cosim/native.py; equal numbers, tested), else in the
+    Python above.
     """
 
     def __init__(
@@ -623,18 +624,23 @@ class CanBus:
         # fast mode, standard frames: frame_bits headers of 8-byte ones, bits of empty ones
         self._head8: dict[int, tuple[int, int, int]] = {}
         self._bits0: dict[int, int] = {}
-        # ... and their bits counted by one C call per batch (cosim/native.py; None: Python)
-        self._native = can_bits() if fidelity == "fast" else None
-        if self._native is not None:
-            self._nbuf = bytearray(11 * _NATIVE_BATCH)
-            self._nbuf_c = (ctypes.c_ubyte * len(self._nbuf)).from_buffer(self._nbuf)
-            self._nout = (ctypes.c_int * _NATIVE_BATCH)()
-        self._npos: list[int] = []  # batch-key positions of the bits the C call fills
+        # the C twins of the bit counts and of this send (cosim/native/can_frames.c; None:
+        # Python).  With a custom timing function the bus must call it, so no C then.
+        native = None if self._custom_timing else can_frames()
+        self._msg_bits = native.msg_bits if native is not None else None
+        self._fd_ok = self.data_bitrate_bps is not None
+        self._batch = None  # fast mode's send in C, on _batch_msgs / _batch_key (kept lists)
         self._hits_folded = 0  # fast mode: cache hits already in the per-id statistics
         self.cache_misses = 0  # fast mode: advances with a batch that ran the exact scheduler
         if fidelity == "fast" and corrupt is None:
             self.send = self._send_fast  # type: ignore[method-assign]
             self.advance = self._advance_fast  # type: ignore[method-assign]
+            if native is not None:
+                self._batch = native.Batch(
+                    self._batch_msgs, self._batch_key, self._send_fast, self._fd_ok
+                )
+                self._batch.now = start_ns
+                self.send = self._batch.send  # type: ignore[method-assign]
 
     # ---- timing helpers ----------------------------------------------------------------
     def frame_duration_ns(self, bits: int) -> int:
@@ -690,7 +696,9 @@ class CanBus:
         self._idle = False
 
     def _send_fast(self, msg: can.Message, t_ns: int) -> None:
-        """`send` of the fast mode: append the frame and its pattern entry to the batch."""
+        """`send` of the fast mode: append the frame and its pattern entry to the batch (the
+        C twin ``_batch.send`` does this for the data frames that fit and calls this method
+        for the rest, so the errors are raised here)."""
         now = self._now_ns
         if t_ns < now:
             raise ValueError(f"{self.name}: send at t={t_ns} ns is before the bus time {now} ns")
@@ -706,17 +714,7 @@ class CanBus:
         else:  # the common case, a classic standard frame: frame_bits checks id and length
             aid = msg.arbitration_id
             data = msg.data
-            if (
-                self._native is not None
-                and len(data) == 8
-                and aid in self._head8
-                and len(self._npos) < _NATIVE_BATCH
-            ):
-                # counted in _advance_fast, all frames of the batch in one C call
-                _PACK_STD8(self._nbuf, 11 * len(self._npos), aid, 8, data)
-                self._npos.append(len(self._batch_key) + 2)
-                bits = 0
-            elif len(data) == 8 and (head := self._head8.get(aid)) is not None:
+            if len(data) == 8 and (head := self._head8.get(aid)) is not None:
                 # frame_bits' 8-byte path, inlined: the hot path of a 1 kHz control bus
                 crc, v, bits = head
                 st16 = _ST16
@@ -759,6 +757,7 @@ class CanBus:
         heappop, heappush = heapq.heappop, heapq.heappush
         tx = self._tx
         free = self._free_ns
+        msg_bits = self._msg_bits  # C bit counts (None: Python; custom timing: None)
         while True:
             if tx is not None:
                 msg, start, end, r, bits, hit = tx
@@ -822,11 +821,15 @@ class CanBus:
                 self.frames_discarded += 1
                 continue
             if m.is_fd:
-                nb, db = fd_bits(m.arbitration_id, m.data, m.is_extended_id, m.bitrate_switch)
+                nb, db = (
+                    fd_bits(m.arbitration_id, m.data, m.is_extended_id, m.bitrate_switch)
+                    if msg_bits is None
+                    else msg_bits(m)
+                )
                 bits = nb + db
                 dur = self.frame_duration_ns(nb) + self.fd_data_duration_ns(db)
             else:
-                bits = self._frame_bits(m)
+                bits = self._frame_bits(m) if msg_bits is None else msg_bits(m)
                 dur = self.frame_duration_ns(bits)
             if self._corrupt is not None and self._corrupt(m, start):
                 bits += 13  # error frame after the ACK delimiter (module docstring)
@@ -847,29 +850,24 @@ class CanBus:
 
     def _advance_fast(self, t_ns: int) -> list[can.Message]:
         """`advance` of the fast mode: replay a cached pattern, else the exact scheduler."""
-        msgs = self._batch_msgs
+        now = self._now_ns
+        if t_ns < now:
+            raise ValueError(f"{self.name}: advance to {t_ns} ns is before {now} ns")
+        if self._batch is not None:
+            self._batch.now = t_ns  # every advance ends at t_ns
+        msgs, key = self._batch_msgs, self._batch_key
         if not msgs or not self._idle:
             if msgs:
                 self.cache_misses += 1
                 self._flush_batch()
             return self._advance_exact(t_ns)
-        now = self._now_ns
-        if t_ns < now:
-            raise ValueError(f"{self.name}: advance to {t_ns} ns is before {now} ns")
-        npos = self._npos
-        if npos:  # the deferred bit counts (cosim/native/can_bits.c)
-            self._native(len(npos), self._nbuf_c, self._nout)
-            key, out = self._batch_key, self._nout
-            for j, pos in enumerate(npos):
-                key[pos] = out[j]
-            npos.clear()
-        p = self._patterns.get(tuple(self._batch_key))
+        p = self._patterns.get(tuple(key))
         if p is None or now + p.last > t_ns:
             return self._learn(t_ns, p is None)
         self._now_ns = t_ns
-        self._batch_msgs = []
-        self._batch_key = []
-        out = msgs if p.identity else [msgs[i] for i in p.order]
+        out = msgs[:] if p.identity else [msgs[i] for i in p.order]
+        msgs.clear()  # the same lists: the C send appends to them
+        key.clear()
         out_ns = []
         name = self.name
         for m, d in zip(out, p.ends):  # noqa: B905 - equal lengths by construction
@@ -899,15 +897,14 @@ class CanBus:
         for i, m in enumerate(self._batch_msgs):
             self._seq += 1
             heapq.heappush(future, (now + pattern[3 * i], self._seq, pattern[3 * i + 1], m))
-        self._batch_msgs = []
-        self._batch_key = []
-        self._npos.clear()  # the exact scheduler counts the bits itself
+        self._batch_msgs.clear()
+        pattern.clear()
         self._idle = False
 
     def _learn(self, t_ns: int, new: bool) -> list[can.Message]:
         """Run a batch on the idle bus exactly; store its schedule if it completed by t_ns."""
         self.cache_misses += 1
-        now, msgs, pattern = self._now_ns, self._batch_msgs, tuple(self._batch_key)
+        now, msgs, pattern = self._now_ns, self._batch_msgs[:], tuple(self._batch_key)
         self._flush_batch()
         bits0, busy0 = self.bits_transmitted, self._busy_done_ns
         out = self._advance_exact(t_ns)

@@ -90,7 +90,9 @@ class NativeLink(BusLink):
         super().__init__(*base)
         self.ctrl_node = ctrl_node
         self._drive_nodes = tuple((i, drive_nodes[i]) for i in self.drives)
-        self.router = CanRouter([ctrl_node, *(d for _, d in self._drive_nodes), *extra])
+        self.router = CanRouter(
+            [ctrl_node, *(d for _, d in self._drive_nodes), *extra], broadcast=(ctrl_node.sync_id,)
+        )
 
     def begin_step(self, t_ns: int, h_ns: int, mech_y, elec_y) -> None:
         self._babble(t_ns, h_ns)

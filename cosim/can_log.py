@@ -4,8 +4,10 @@ The format follows the file extension, as ``can.Logger`` decides (``.asc`` Vecto
 ``.blf`` Vector binary, ``.csv``, ``.log`` candump, ``.trc`` PEAK, ...); any of them reads
 back with ``can.LogReader``.  Timestamps are the simulated delivery times [s] on the run's
 global clock (an accelerated endurance run logs its full-fidelity cycles at their global
-times), the channel is the bus name.  Written as the frames are delivered, closed (and
-flushed) when the run ends, whatever the way it ends.
+times), the channel is the bus name; CAN FD frames keep their FD and bit-rate-switch flags
+(``.csv`` has no column for them: use .asc, .blf, .log or .trc for CAN FD buses).  Written
+as the frames are delivered, closed (and flushed) when the run ends, whatever the way it
+ends.
 """
 
 from __future__ import annotations
@@ -40,6 +42,8 @@ class CanLog:
                     timestamp=m.timestamp + offset_s,
                     arbitration_id=m.arbitration_id,
                     is_extended_id=m.is_extended_id,
+                    is_fd=m.is_fd,
+                    bitrate_switch=m.bitrate_switch,
                     data=bytes(m.data),
                     channel=m.channel,
                     is_rx=True,

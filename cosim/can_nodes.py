@@ -450,6 +450,11 @@ class ControllerNode:
         """Age of the newest feedback of ``drive`` at t_ns (huge if none received yet)."""
         return t_ns - self.last_feedback_ns[drive]
 
+    @property
+    def sync_id(self) -> int:
+        """Arbitration id of the SYNC frame."""
+        return self._sync_id
+
     def sync_frame(self, t_ns: int) -> can.Message:
         """SYNC frame (no data) for the cycle starting at t_ns."""
         return _frame(t_ns / 1e9, self._sync_id, self._sync_ext, bytearray())
@@ -500,10 +505,13 @@ class ControllerNode:
 class CanRouter:
     """Deliver the frames returned by `CanBus.advance` to the nodes that receive them.
 
-    Dispatch by arbitration id, built once from each node's ``rx_ids``.
+    Dispatch by arbitration id, built once from each node's ``rx_ids``.  ``broadcast``: ids
+    that no node decodes by design (the native protocol's SYNC, which only paces the drives'
+    feedback): counted in `broadcast`, not in `unrouted` (frames nobody receives, e.g. a
+    babbling node's).
     """
 
-    def __init__(self, nodes: Iterable[CanNode]):
+    def __init__(self, nodes: Iterable[CanNode], broadcast: Iterable[int] = ()):
         table: dict[int, list] = {}
         for node in nodes:
             for fid in node.rx_ids:
@@ -511,7 +519,9 @@ class CanRouter:
         self._dispatch = {fid: tuple(handlers) for fid, handlers in table.items()}
         # ids with one receiver (all of them in the LIPE protocol): no inner loop
         self._single = {fid: hs[0] for fid, hs in self._dispatch.items() if len(hs) == 1}
-        self.unrouted = 0  # delivered frames no node listens to (e.g. SYNC here)
+        self._broadcast = frozenset(broadcast) - set(self._dispatch)
+        self.unrouted = 0  # delivered frames no node listens to
+        self.broadcast = 0  # delivered frames of the broadcast ids
 
     def deliver(self, frames: Sequence[can.Message], delivery_ns: Sequence[int]) -> None:
         """Hand each frame, with its delivery time [ns], to its receivers in order."""
@@ -524,7 +534,10 @@ class CanRouter:
                 continue
             handlers = self._dispatch.get(fid)
             if handlers is None:
-                self.unrouted += 1
+                if fid in self._broadcast:
+                    self.broadcast += 1
+                else:
+                    self.unrouted += 1
                 continue
             for h in handlers:
                 h(msg, t_ns)

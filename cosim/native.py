@@ -1,38 +1,46 @@
 """Small C helpers of the simulator's hot paths, built on demand (cosim/native/*.c).
 
-``can_bits()`` returns the batch bit counter of classic standard CAN frames
-(cosim/native/can_bits.c, the twin of cosim/can_bus.py ``frame_bits``), compiled with the
-system C compiler into ``cosim/native/build/`` the first time it is needed (and again when
-the source is newer), or ``None`` when no compiler is available: the callers then use the
-Python implementation, which gives the same numbers (tests/cosim/test_can_native.py).
+``can_frames()`` returns the CPython extension ``_can_frames`` (cosim/native/can_frames.c:
+exact bit counts of classic and CAN FD frames, the twin of cosim/can_bus.py ``frame_bits`` /
+``fd_bits``, and the fast bus mode's ``send``), compiled with the system C compiler against
+this interpreter's headers into ``cosim/native/build/`` the first time it is needed (and again
+when the source is newer), or ``None`` when that is not possible (no compiler or headers, a
+read-only install) or ``EXOCOSIM_NO_NATIVE`` is set: the callers then use the Python
+implementation, which gives the same numbers (tests/cosim/test_can_native.py).
 """
 
 from __future__ import annotations
 
-import ctypes
+import importlib.machinery
+import importlib.util
 import os
 import shutil
 import subprocess
+import sysconfig
 import tempfile
 from pathlib import Path
+from types import ModuleType
 
 HERE = Path(__file__).resolve().parent / "native"
-_LIB: dict[str, ctypes.CDLL | None] = {}
+_MODULES: dict[str, ModuleType | None] = {}
 
 
-def _build(name: str) -> ctypes.CDLL | None:
+def _build(name: str) -> ModuleType | None:
+    """Compile (if needed) and import cosim/native/<name>.c as the extension module _<name>."""
     src = HERE / f"{name}.c"
-    so = HERE / "build" / f"{name}.so"
+    mod = f"_{name}"
+    so = HERE / "build" / (mod + (sysconfig.get_config_var("EXT_SUFFIX") or ".so"))
     cc = os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
+    include = sysconfig.get_paths().get("include")
     if not so.is_file() or so.stat().st_mtime < src.stat().st_mtime:
-        if cc is None:
+        if cc is None or not include or not (Path(include) / "Python.h").is_file():
             return None
         try:
             so.parent.mkdir(parents=True, exist_ok=True)
             fd, tmp = tempfile.mkstemp(suffix=".so", dir=so.parent)
             os.close(fd)
             res = subprocess.run(
-                [cc, "-O2", "-std=c99", "-fPIC", "-shared", "-o", tmp, str(src)],
+                [cc, "-O2", "-fPIC", "-shared", f"-I{include}", "-o", tmp, str(src)],
                 capture_output=True,
                 text=True,
                 timeout=120,
@@ -44,18 +52,20 @@ def _build(name: str) -> ctypes.CDLL | None:
         except (OSError, subprocess.SubprocessError):  # read-only install, no compiler, ...
             return None
     try:
-        return ctypes.CDLL(str(so))
-    except OSError:
+        loader = importlib.machinery.ExtensionFileLoader(mod, str(so))
+        spec = importlib.util.spec_from_file_location(mod, so, loader=loader)
+        if spec is None:
+            return None
+        module = importlib.util.module_from_spec(spec)
+        loader.exec_module(module)
+        return module
+    except (ImportError, OSError):
         return None
 
 
-def can_bits():
-    """``f(n, rec: bytearray, out: c_int array) -> int`` or None (module docstring)."""
-    if "can_bits" not in _LIB:
-        lib = None if os.environ.get("EXOCOSIM_NO_NATIVE") else _build("can_bits")
-        fn = None
-        if lib is not None:
-            fn = lib.can_frame_bits_std
-            fn.restype = ctypes.c_int
-        _LIB["can_bits"] = fn
-    return _LIB["can_bits"]
+def can_frames() -> ModuleType | None:
+    """The ``_can_frames`` extension (module docstring), or None: use the Python path."""
+    if "can_frames" not in _MODULES:
+        off = os.environ.get("EXOCOSIM_NO_NATIVE")
+        _MODULES["can_frames"] = None if off else _build("can_frames")
+    return _MODULES["can_frames"]

@@ -5,13 +5,14 @@ import can
 import numpy as np
 import pytest
 
+from cosim.can_bus import fd_bits
 from cosim.can_nodes import load_dbc
 from cosim.cli import main
 from cosim.devices import DEVICES
 from cosim.errors import ConfigError
 from cosim.master import run_scenario
 from cosim.results import read_run
-from cosim.scenario import PROJECT_ROOT, load_scenario
+from cosim.scenario import PROJECT_ROOT, CanBusSpec, load_scenario
 
 QUICK = PROJECT_ROOT / "scenarios" / "lipe_treadmill_quick.yaml"
 
@@ -74,3 +75,35 @@ def test_cli_flag_and_bad_extension(tmp_path):
     with pytest.raises(ConfigError, match=r"x\.xyz.*use e\.g\. \.asc"):
         run_scenario(sc, tmp_path / "y.mcap", progress=False)
     assert read_run(tmp_path / "y.mcap").complete  # the MCAP opened first is still readable
+
+
+@pytest.mark.parametrize("ext", ["asc", "blf"])
+def test_can_fd_frames_keep_their_flags_in_the_log(tmp_path, ext):
+    """Two CAN FD buses (one per hip drive): the log reads back with the FD and bit-rate-switch
+    flags, the payload and the delivery times of the frames as the bus delivered them."""
+    sc = load_scenario(QUICK).model_copy(update={"duration_s": 0.02})
+    buses = tuple(
+        CanBusSpec(name=f"leg_{s}", drives=(d,), data_bitrate_bps=5_000_000)
+        for s, d in (("l", 1), ("r", 2))
+    )
+    log = tmp_path / f"fd.{ext}"
+    sc = sc.model_copy(
+        update={"can": sc.can.model_copy(update={"buses": buses, "log_path": str(log)})}
+    )
+    run_scenario(sc, tmp_path / "fd.mcap", progress=False)
+    frames = list(can.LogReader(str(log)))
+    commands = [f for f in frames if f.arbitration_id in (0x201, 0x202)]
+    assert len(commands) == 2 * 20 and all(f.is_fd and f.bitrate_switch for f in commands)
+    assert all(len(f.data) == 8 for f in commands)
+    # alone on its bus at the sample instant, a command is delivered after its CAN FD bits:
+    # nominal ones at 1 Mbit/s, the data phase at 5 Mbit/s (~50 us instead of 111-135 us)
+    cmd = min((f for f in commands if f.arbitration_id == 0x201), key=lambda f: f.timestamp)
+    nominal, data_phase = fd_bits(0x201, cmd.data)
+    assert 45 < nominal + data_phase / 5 < 56
+    expected = sc.can.sample_offset_s + (nominal + data_phase / 5) * 1e-6
+    # python-can's .asc counts time from its first frame (the first SYNC, alone on its bus)
+    assert frames[0].arbitration_id == 0x080
+    sync_nominal, sync_data = fd_bits(0x080, b"")
+    shift = frames[0].timestamp - (sync_nominal + sync_data / 5) * 1e-6
+    assert shift == pytest.approx(0.0, abs=1e-9) or ext == "asc"
+    assert cmd.timestamp - shift == pytest.approx(expected, abs=1e-6)

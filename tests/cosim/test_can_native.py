@@ -1,62 +1,109 @@
-"""The C bit counter of the fast bus mode (cosim/native/can_bits.c) equals the Python
-reference frame_bits (= len(frame_bitstream)) frame for frame, and the fast mode gives the
-same deliveries with and without it."""
+"""The C bit counts of the bus (cosim/native/can_frames.c) equal the Python references
+frame_bits / fd_bits (= len(frame_bitstream), fd_frame_bits) frame for frame, its fast-mode
+``push`` declines what the Python path must reject, and both bus modes deliver the same with
+and without it."""
 
 from __future__ import annotations
 
-import ctypes
 import random
-import struct
 
 import can
 import pytest
 
 from cosim import native
-from cosim.can_bus import CanBus, frame_bits, frame_bitstream
+from cosim.can_bus import FD_SIZES, CanBus, fd_bits, fd_frame_bits, frame_bits, frame_bitstream
 
 
 @pytest.fixture(scope="module")
-def bits_c():
-    f = native.can_bits()
-    if f is None:
-        pytest.skip("no C compiler: the fast mode uses the Python bit counter")
-    return f
+def cf():
+    m = native.can_frames()
+    if m is None:
+        pytest.skip("no C compiler or Python headers: the bus uses the Python bit counts")
+    return m
 
 
-def test_c_bit_counts_equal_the_python_reference(bits_c):
+def _data(rng: random.Random, n: int) -> bytes:
+    fill = rng.choice((None, 0x00, 0xFF, 0x55, 0x0F))  # long runs of equal bits are common
+    return bytes(rng.randrange(256) if fill is None else fill for _ in range(n))
+
+
+def test_classic_bit_counts_equal_the_python_reference(cf):
     rng = random.Random(7)
-    frames = []
-    for _ in range(20000):  # random ids and lengths; long runs of equal bits are common
-        n = rng.randrange(9)
-        fill = rng.choice((None, 0x00, 0xFF, 0x55))
-        data = bytes(rng.randrange(256) if fill is None else fill for _ in range(n))
-        frames.append((rng.randrange(0x800), data))
-    frames += [(0x000, b"\0" * 8), (0x7FF, b"\xff" * 8), (0x080, b"")]
-    buf = bytearray(11 * len(frames))
-    for i, (aid, data) in enumerate(frames):
-        struct.pack_into("<HB8s", buf, 11 * i, aid, len(data), data)
-    out = (ctypes.c_int * len(frames))()
-    assert bits_c(len(frames), (ctypes.c_ubyte * len(buf)).from_buffer(buf), out) == 0
-    assert list(out) == [frame_bits(a, d) for a, d in frames]
-    assert out[len(frames) - 3] == len(frame_bitstream(0x000, b"\0" * 8)) == 127
+    for _ in range(20000):
+        ext = rng.random() < 0.3
+        aid = rng.randrange(1 << 29) if ext else rng.randrange(0x800)
+        data = _data(rng, rng.randrange(9))
+        msg = can.Message(arbitration_id=aid, data=data, is_extended_id=ext)
+        assert cf.msg_bits(msg) == frame_bits(aid, data, ext), (hex(aid), data.hex(), ext)
+    zero = can.Message(arbitration_id=0, data=b"\0" * 8, is_extended_id=False)
+    assert cf.msg_bits(zero) == len(frame_bitstream(0, b"\0" * 8)) == 127
 
 
-def test_fast_mode_with_and_without_the_c_counter_delivers_the_same(monkeypatch, bits_c):
+def test_fd_bit_counts_equal_the_python_reference(cf):
+    rng = random.Random(11)
+    for _ in range(5000):
+        ext, brs = rng.random() < 0.3, rng.random() < 0.8
+        aid = rng.randrange(1 << 29) if ext else rng.randrange(0x800)
+        data = _data(rng, rng.choice(FD_SIZES))
+        msg = can.Message(
+            arbitration_id=aid, data=data, is_extended_id=ext, is_fd=True, bitrate_switch=brs
+        )
+        want = fd_bits(aid, data, ext, brs)
+        assert cf.msg_bits(msg) == want == fd_frame_bits(aid, data, ext, brs), (hex(aid), data)
+
+
+def test_push_appends_what_the_python_send_does_and_declines_the_rest(cf):
+    msgs, key = [], []
+    ok = can.Message(arbitration_id=0x181, data=bytes(range(8)), is_extended_id=False)
+    assert cf.push(ok, msgs, key, 400, False) is True
+    assert msgs == [ok] and key == [400, 0x181 << 21, frame_bits(0x181, bytes(range(8)))]
+    ext = can.Message(arbitration_id=0x1234567, data=b"\1\2", is_extended_id=True)
+    assert cf.push(ext, msgs, key, 0, False) is True
+    assert key[3:] == [
+        0,
+        (0x48 << 21) | (3 << 19) | (0x34567 << 1),
+        frame_bits(0x1234567, b"\1\2", True),
+    ]
+    fd = can.Message(arbitration_id=0x10, data=bytes(12), is_fd=True, is_extended_id=False)
+    declined = [
+        can.Message(arbitration_id=0x800, data=b"", is_extended_id=False),  # id too big
+        can.Message(arbitration_id=0x10, is_remote_frame=True, is_extended_id=False),
+        can.Message(arbitration_id=0x10, is_error_frame=True, is_extended_id=False),
+        can.Message(arbitration_id=0x10, data=bytes(12), is_extended_id=False),  # 12 classic
+        can.Message(arbitration_id=0x10, data=bytes(13), is_fd=True, is_extended_id=False),
+    ]
+    n = len(key)
+    for m in declined:
+        assert cf.push(m, msgs, key, 0, True) is False
+        assert cf.msg_bits(m) is None
+    assert cf.push(fd, msgs, key, 0, False) is False  # CAN FD on a classic bus
+    assert len(key) == n and len(msgs) == 2
+    assert cf.push(fd, msgs, key, 0, True) is True and key[-1] == fd_bits(
+        0x10, bytes(12), False, False
+    )
+
+
+@pytest.mark.parametrize("fidelity", ["fast", "exact"])
+@pytest.mark.parametrize("fd", [False, True])
+def test_the_bus_delivers_the_same_with_and_without_c(monkeypatch, cf, fidelity, fd):
     def run(use_c: bool):
-        if not use_c:
-            monkeypatch.setattr(native, "_LIB", {"can_bits": None})
-        bus = CanBus(fidelity="fast")
+        monkeypatch.setattr(native, "_MODULES", {} if use_c else {"can_frames": None})
+        bus = CanBus(fidelity=fidelity, data_bitrate_bps=5_000_000 if fd else None)
+        assert (bus._msg_bits is not None) == use_c
         rng = random.Random(3)
         got = []
         for k in range(500):
             t = k * 1_000_000
+            bus.send(can.Message(arbitration_id=0x80, data=b"", is_extended_id=False), t)
             for aid in (0x181, 0x182, 0x201, 0x202):
-                data = bytes(rng.randrange(256) for _ in range(8))
-                bus.send(can.Message(arbitration_id=aid, data=data, is_extended_id=False), t)
+                n = rng.choice((8, 12, 16)) if fd else 8
+                data = bytes(rng.randrange(256) for _ in range(n))
+                msg = can.Message(arbitration_id=aid, data=data, is_extended_id=False)
+                msg.is_fd = msg.bitrate_switch = fd
+                bus.send(msg, t + 100_000 * (aid & 1))
             got += [(m.arbitration_id, bytes(m.data)) for m in bus.advance(t + 999_999)]
             got += bus.delivered_ns
-        return got, bus.bits_transmitted
+        return got, bus.bits_transmitted, bus.message_stats()
 
     with_c = run(True)
-    monkeypatch.undo()
     assert with_c == run(False)

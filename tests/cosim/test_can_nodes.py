@@ -304,6 +304,9 @@ def test_router_and_misc(db):
     bus_frames = bus.advance(MS - 1)
     router.deliver(bus_frames, bus.delivered_ns)
     assert router.unrouted == 1  # SYNC: nobody listens in this model
+    paced = CanRouter([], broadcast=(ctrl.sync_id,))  # as the master's links count the SYNC
+    paced.deliver(bus_frames, bus.delivered_ns)
+    assert (paced.broadcast, paced.unrouted) == (1, len(bus_frames) - 1)
     # delivered frames are plain python-can Messages: cantools decodes them directly
     cmd1 = next(m for m in bus_frames if m.arbitration_id == 0x201)
     assert db.decode_message(cmd1.arbitration_id, cmd1.data)["torque_setpoint"] == 1.0
