@@ -1,6 +1,6 @@
 """Real-time factor of the full co-simulation vs the Exudyn model alone, in one run.
 
-    .venv/bin/python bench/rtf_cosim_vs_exudyn.py [--seconds 20] [--scenario FILE]
+    .venv/bin/python bench/rtf_cosim_vs_exudyn.py [--seconds 20] [--scenario FILE] [--repeats 3]
 
 (LIPE and AutoLEE-II scenarios: e.g. --scenario scenarios/autolee2_squat.yaml --seconds 4)
 
@@ -11,6 +11,8 @@
    no electrical model, no bus, no recording); AutoLEE-II: the 3D model as the device
    builds it, ideal joint torques from the zmp_com Python reference (whose preview control
    costs ~20 us per step: part of "alone");
+1 and 2 alternate ``--repeats`` times; the best wall time of each gives the ratio (the
+machine's speed drifts by up to ~1.4x over minutes: the pairs show the spread);
 3. the co-simulation again with every component call timed, for µs per step per component
    (the timers add ~0.2 µs per call; 'master' is the remainder: wiring, routing, checks).
 
@@ -125,16 +127,25 @@ def main() -> None:
         "--scenario", default=str(PROJECT_ROOT / "scenarios" / "lipe_treadmill_quick.yaml")
     )
     ap.add_argument("--seconds", type=float, default=20.0)
+    ap.add_argument(
+        "--repeats", type=int, default=3, help="alternating co-sim / alone pairs (default 3)"
+    )
     args = ap.parse_args()
     sc = load_scenario(args.scenario).model_copy(update={"duration_s": args.seconds})
+    walls_full: list[float] = []
+    walls_mech: list[float] = []
     with tempfile.TemporaryDirectory() as tmp:
-        wall_full = run_cosim(sc, Path(tmp) / "full.mcap")
-        wall_mech = run_exudyn_alone(sc)
+        # alternated, so a change of the machine's speed during the run hits both sides
+        for _ in range(max(1, args.repeats)):
+            walls_full.append(run_cosim(sc, Path(tmp) / "full.mcap"))
+            walls_mech.append(run_exudyn_alone(sc))
         timers: dict[str, int] = defaultdict(int)
         wall_timed = run_cosim(sc, Path(tmp) / "timed.mcap", timers)
     T = sc.duration_s
     n = sc.n_steps
+    wall_full, wall_mech = min(walls_full), min(walls_mech)
     print(f"scenario {sc.name}, {T:g} s simulated, {n} steps of {sc.step_s * 1e3:g} ms")
+    print(f"best of {len(walls_full)} alternating runs each:")
     print(
         f"full co-simulation : wall {wall_full:8.2f} s  RTF {T / wall_full:7.3f}  "
         f"{wall_full / n * 1e6:7.1f} us/step"
@@ -143,7 +154,11 @@ def main() -> None:
         f"Exudyn model alone : wall {wall_mech:8.2f} s  RTF {T / wall_mech:7.3f}  "
         f"{wall_mech / n * 1e6:7.1f} us/step"
     )
-    print(f"ratio RTF(co-sim) / RTF(Exudyn alone) = {wall_mech / wall_full:.3f}")
+    pairs = sorted(m / f for f, m in zip(walls_full, walls_mech, strict=True))
+    print(
+        f"ratio RTF(co-sim) / RTF(Exudyn alone) = {wall_mech / wall_full:.3f} (best / best); "
+        f"per pair {' '.join(f'{r:.3f}' for r in pairs)}"
+    )
     print(f"per component (instrumented run, wall {wall_timed:.2f} s):")
     total = wall_timed * 1e9
     for key, ns in sorted(timers.items(), key=lambda kv: -kv[1]):

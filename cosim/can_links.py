@@ -94,6 +94,11 @@ class NativeLink(BusLink):
             [ctrl_node, *(d for _, d in self._drive_nodes), *extra], broadcast=(ctrl_node.sync_id,)
         )
 
+    def arm_drives(self, t_ns: int) -> None:
+        """Start the drives' command watchdogs at t_ns (DriveNode.arm)."""
+        for _, d in self._drive_nodes:
+            d.arm(t_ns)
+
     def begin_step(self, t_ns: int, h_ns: int, mech_y, elec_y) -> None:
         self._babble(t_ns, h_ns)
         send = self.send
@@ -219,11 +224,13 @@ class NativeBoard:
 
     def __init__(self, node, links: list[BusLink], n: int):
         self.node = node
+        self.links = links
         self._link_of_drive = [next(x for x in links if i in x.drives) for i in range(n)]
         self.feedback = [(node.q, node.qd, node.tau_meas, i) for i in range(n)]
 
     def start(self, t_ns: int) -> None:
-        pass
+        for link in self.links:  # the drives power on with the board
+            link.arm_drives(t_ns)
 
     def send_commands(self, cmd, enable: bool, t_ns: int) -> None:
         commands = self.node.command_frames(cmd, enable, t_ns)
@@ -249,9 +256,11 @@ class LsBusBoard:
             for i in link.drives:
                 self._link_of[db.get_message_by_name(f"DriveCommand_{i + 1}").frame_id] = link
         self._default = links[0]
+        self.links = links
 
     def start(self, t_ns: int) -> None:
-        pass
+        for link in self.links:  # the drives power on with the board
+            link.arm_drives(t_ns)
 
     def send_commands(self, cmd, enable: bool, t_ns: int) -> None:
         for f in self.ctrl.tx_frames:

@@ -23,6 +23,8 @@ counted per signal -- cantools' ``strict=False`` does not clamp (DESIGN.md pitfa
 are little-endian integers with linear scaling (true for lipe.dbc): the same rounding as
 cantools (``round((v - offset) / scale)``) and byte-identical frames (tests compare), at about
 a third of the cost of ``cantools Message.encode``; other layouts fall back to cantools.
+The compiled path runs in C when the helper extension builds (cosim/native.py), bit for bit
+the same as the Python one here.
 Decoding unpacks with one precompiled ``struct`` call when every signal is a whole, byte-aligned
 8/16/32/64-bit field (DriveFeedback), else with shifts and masks (DriveCommand's 1- and 4-bit
 fields).  The per-frame paths (feedback/command frames, routing) run several times per 1 ms
@@ -47,6 +49,7 @@ from cantools.database.can import Database
 from cantools.database.can import Message as DbcMessage
 
 from cosim.errors import ConfigError, LoadError, StepError
+from cosim.native import can_frames
 
 LIPE_DBC_PATH = Path(__file__).with_name("dbc") / "lipe.dbc"
 
@@ -80,7 +83,7 @@ class FrameCodec:
     `saturations`), rejects NaN (ValueError).  Decoding fills a caller-owned list, no dicts.
     """
 
-    def __init__(self, message: DbcMessage):
+    def __init__(self, message: DbcMessage, native: bool = True):
         self.message = message
         self.frame_id: int = message.frame_id
         self.is_extended: bool = message.is_extended_frame
@@ -126,6 +129,20 @@ class FrameCodec:
                 zip(specs, self._limits, strict=True)
             )
         )
+        # the compiled path in C (cosim/native/can_frames.c Codec: the same arithmetic, the
+        # same saturation counts and errors; bit-identical, tested) when it builds
+        cf = can_frames() if native and compilable and self.length <= 8 else None
+        if cf is not None:
+            c = cf.Codec(
+                tuple((st, m, sc, of, lo, hi, sb) for (st, m, sc, of, sb), (lo, hi) in
+                      zip(specs, self._limits, strict=True)),
+                self.length,
+                self.saturations,
+                self.signal_names,
+                message.name,
+            )  # fmt: skip
+            self.encode = c.encode  # type: ignore[method-assign]
+            self.decode = c.decode  # type: ignore[method-assign]
 
     def encode(self, values: Sequence[float]) -> bytearray:
         """Frame data for ``values`` (physical units, in `signal_names` order)."""
@@ -306,6 +323,7 @@ class DriveNode:
         self.fault = False  # set by the drive/electrical model (e.g. over-temperature)
         self.timed_out = False
         self.last_command_ns = NEVER_NS
+        self.armed_ns = NEVER_NS  # the watchdog runs from here before the first command
         self.last_counter = -1
         self.commands_received = 0
         self.counter_errors = 0  # rolling counter did not advance by 1
@@ -334,13 +352,17 @@ class DriveNode:
         """Feedback values clamped to the DBC range so far."""
         return self._fb.saturation_count
 
+    def arm(self, t_ns: int) -> None:
+        """Start the command watchdog at t_ns (power-on with the main board): a drive that
+        never receives a command then times out too (a bus saturated from the start), not
+        only one whose commands stop.  Without `arm` the watchdog starts at the first
+        command."""
+        self.armed_ns = t_ns
+
     def check_timeout(self, t_ns: int) -> bool:
         """Apply the command timeout at t_ns; True while timed out (zero torque)."""
-        if (
-            not self.timed_out
-            and self.last_command_ns != NEVER_NS
-            and t_ns - self.last_command_ns > self.command_timeout_ns
-        ):
+        last = self.last_command_ns if self.last_command_ns != NEVER_NS else self.armed_ns
+        if not self.timed_out and last != NEVER_NS and t_ns - last > self.command_timeout_ns:
             self.timed_out = True
             self.timeouts += 1
         return self.timed_out

@@ -137,6 +137,10 @@ def test_twelve_drives_overload_one_classic_bus_and_fit_on_two_can_fd_buses(tmp_
                  tmp_path / "one.mcap")  # fmt: skip
     one.run(progress=False)
     assert one.links[0].bus.load() > 0.99 and one.links[0].bus.pending > 1000  # backlog grows
+    # commands lose every arbitration to the feedback: the drives never get one, and their
+    # watchdogs (armed at power-on) report it after command_timeout_s
+    starved = [d for d in one.drives if d.commands_received == 0]
+    assert starved and all(d.timed_out and d.timeouts == 1 for d in starved)
     two = Master(sc, tmp_path / "two.mcap")
     two.run(progress=False)
     assert all(x.bus.load() < 0.7 and x.bus.pending == 0 for x in two.links)  # measured 0.66

@@ -24,6 +24,7 @@
  *   Batch(msgs, key, fallback, fd_ok): ``push`` bound to the bus's batch lists with the bus
  *       time ``now`` (set by the bus at every advance); ``send(msg, t_ns)`` is CanBus.send
  *       in the fast mode, ``fallback(msg, t_ns)`` for all it declines.
+ *   Codec(...): FrameCodec's encode / decode (cosim/can_nodes.py), see below.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -468,6 +469,183 @@ static PyType_Slot batch_slots[] = {
 static PyType_Spec batch_spec = {"_can_frames.Batch", sizeof(Batch), 0,
                                  Py_TPFLAGS_DEFAULT | Py_TPFLAGS_HAVE_GC, batch_slots};
 
+/* Codec: cosim/can_nodes.py FrameCodec's compiled path (little-endian integer signals with
+ * linear scaling, payload <= 8 bytes) in C, with the same arithmetic -- raw = round-half-even
+ * of (v - offset) / scale, masked two's complement at the start bit; decode raw * scale +
+ * offset after sign extension -- so the frames and values are bit-identical (tested).
+ * Codec(specs, length, saturations, names, message): specs = ((start, mask, scale, offset,
+ * lo, hi, sign_bit), ...) in signal order; values outside [lo, hi] are clamped and counted in
+ * saturations[i] (the caller's list); NaN raises ValueError "<message>.<signal> is NaN". */
+#include <math.h>
+
+typedef struct {
+    int start;
+    uint64_t mask, sign_bit;
+    double scale, offset, lo, hi;
+} Sig;
+
+typedef struct {
+    PyObject_HEAD
+    Py_ssize_t n, length;
+    Sig *sig;
+    PyObject *saturations, *names, *message;
+} Codec;
+
+static void codec_dealloc(Codec *self)
+{
+    PyTypeObject *tp = Py_TYPE(self);
+    PyMem_Free(self->sig);
+    Py_XDECREF(self->saturations);
+    Py_XDECREF(self->names);
+    Py_XDECREF(self->message);
+    tp->tp_free((PyObject *)self);
+    Py_DECREF(tp);
+}
+
+static int codec_init(Codec *self, PyObject *args, PyObject *kw)
+{
+    PyObject *specs, *sat, *names, *message;
+    Py_ssize_t length, n;
+    static char *kws[] = {"specs", "length", "saturations", "names", "message", NULL};
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "O!nO!O!U", kws, &PyTuple_Type, &specs, &length,
+                                     &PyList_Type, &sat, &PyTuple_Type, &names, &message))
+        return -1;
+    n = PyTuple_GET_SIZE(specs);
+    if (length < 0 || length > 8 || PyList_GET_SIZE(sat) != n || PyTuple_GET_SIZE(names) != n) {
+        PyErr_SetString(PyExc_ValueError, "Codec: length 0..8, one saturation and name per spec");
+        return -1;
+    }
+    PyMem_Free(self->sig);
+    self->sig = PyMem_Calloc(n ? (size_t)n : 1, sizeof(Sig));
+    if (self->sig == NULL) {
+        PyErr_NoMemory();
+        return -1;
+    }
+    for (Py_ssize_t i = 0; i < n; i++) {
+        Sig *g = &self->sig[i];
+        unsigned long long mask, sign;
+        if (!PyArg_ParseTuple(PyTuple_GET_ITEM(specs, i), "iKddddK", &g->start, &mask, &g->scale,
+                              &g->offset, &g->lo, &g->hi, &sign))
+            return -1;
+        g->mask = mask;
+        g->sign_bit = sign;
+        if (g->start < 0 || g->start >= 64 || mask == 0 || (mask & (mask + 1)) ||
+            (mask << g->start) >> g->start != mask) {
+            PyErr_SetString(PyExc_ValueError, "Codec: a signal does not fit 64 bits");
+            return -1;
+        }
+    }
+    self->n = n;
+    self->length = length;
+    Py_INCREF(sat);
+    Py_INCREF(names);
+    Py_INCREF(message);
+    Py_XSETREF(self->saturations, sat);
+    Py_XSETREF(self->names, names);
+    Py_XSETREF(self->message, message);
+    return 0;
+}
+
+static int count_saturation(Codec *self, Py_ssize_t i)
+{
+    PyObject *old = PyList_GET_ITEM(self->saturations, i), *one = PyLong_FromLong(1), *new_;
+    if (one == NULL) return -1;
+    new_ = PyNumber_Add(old, one);
+    Py_DECREF(one);
+    if (new_ == NULL) return -1;
+    PyList_SET_ITEM(self->saturations, i, new_); /* steals new_; old released below */
+    Py_DECREF(old);
+    return 0;
+}
+
+static PyObject *codec_encode(Codec *self, PyObject *values)
+{
+    uint64_t x = 0;
+    unsigned char out[8];
+    PyObject *seq = PySequence_Fast(values, "encode: values must be a sequence");
+    if (seq == NULL) return NULL;
+    if (PySequence_Fast_GET_SIZE(seq) < self->n) {
+        Py_DECREF(seq);
+        PyErr_SetString(PyExc_IndexError, "encode: fewer values than signals");
+        return NULL;
+    }
+    for (Py_ssize_t i = 0; i < self->n; i++) {
+        const Sig *g = &self->sig[i];
+        double v = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(seq, i));
+        if (v == -1.0 && PyErr_Occurred()) {
+            Py_DECREF(seq);
+            return NULL;
+        }
+        if (!(g->lo <= v && v <= g->hi)) { /* out of range or NaN (rare) */
+            if (v > g->hi) v = g->hi;
+            else if (v < g->lo) v = g->lo;
+            else {
+                Py_DECREF(seq);
+                PyErr_Format(PyExc_ValueError, "%U.%U is NaN", self->message,
+                             PyTuple_GET_ITEM(self->names, i));
+                return NULL;
+            }
+            if (count_saturation(self, i) < 0) {
+                Py_DECREF(seq);
+                return NULL;
+            }
+        }
+        x |= ((uint64_t)(int64_t)nearbyint((v - g->offset) / g->scale) & g->mask) << g->start;
+    }
+    Py_DECREF(seq);
+    for (Py_ssize_t k = 0; k < self->length; k++) out[k] = (unsigned char)(x >> (8 * k));
+    return PyByteArray_FromStringAndSize((const char *)out, self->length);
+}
+
+static PyObject *codec_decode(Codec *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    Py_buffer view;
+    uint64_t x = 0;
+    PyObject *out;
+    if (nargs != 2 || !PyList_Check(args[1])) {
+        PyErr_SetString(PyExc_TypeError, "decode(data, out: list)");
+        return NULL;
+    }
+    out = args[1];
+    if (PyList_GET_SIZE(out) < self->n) {
+        PyErr_SetString(PyExc_IndexError, "decode: out is shorter than the signals");
+        return NULL;
+    }
+    if (PyObject_GetBuffer(args[0], &view, PyBUF_SIMPLE) < 0) return NULL;
+    if (view.len != self->length) {
+        PyErr_Format(PyExc_ValueError, "%U: %zd data bytes, the DBC says %zd", self->message,
+                     view.len, self->length);
+        PyBuffer_Release(&view);
+        return NULL;
+    }
+    for (Py_ssize_t k = 0; k < view.len; k++) x |= (uint64_t)((unsigned char *)view.buf)[k] << (8 * k);
+    PyBuffer_Release(&view);
+    for (Py_ssize_t i = 0; i < self->n; i++) {
+        const Sig *g = &self->sig[i];
+        uint64_t r = (x >> g->start) & g->mask;
+        int64_t s = (int64_t)r;
+        PyObject *f;
+        if (r & g->sign_bit) s = (int64_t)r - (int64_t)(g->sign_bit << 1);
+        f = PyFloat_FromDouble((double)s * g->scale + g->offset);
+        if (f == NULL) return NULL;
+        PyList_SetItem(out, i, f); /* steals f */
+    }
+    Py_INCREF(out);
+    return out;
+}
+
+static PyMethodDef codec_methods[] = {
+    {"encode", (PyCFunction)codec_encode, METH_O, "FrameCodec.encode"},
+    {"decode", (PyCFunction)(void (*)(void))codec_decode, METH_FASTCALL, "FrameCodec.decode"},
+    {NULL, NULL, 0, NULL}};
+
+static PyType_Slot codec_slots[] = {{Py_tp_init, codec_init},       {Py_tp_dealloc, codec_dealloc},
+                                    {Py_tp_methods, codec_methods}, {Py_tp_new, PyType_GenericNew},
+                                    {0, NULL}};
+
+static PyType_Spec codec_spec = {"_can_frames.Codec", sizeof(Codec), 0, Py_TPFLAGS_DEFAULT,
+                                 codec_slots};
+
 static PyMethodDef methods[] = {
     {"msg_bits", (PyCFunction)msg_bits, METH_O, "bits of a frame (see the module source)"},
     {"push", (PyCFunction)(void (*)(void))push, METH_FASTCALL, "the fast mode's send"},
@@ -478,7 +656,7 @@ static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_can_frames", NULL, 
 
 PyMODINIT_FUNC PyInit__can_frames(void)
 {
-    PyObject *m, *batch;
+    PyObject *m, *batch, *codec;
     s_id = PyUnicode_InternFromString("arbitration_id");
     s_data = PyUnicode_InternFromString("data");
     s_ext = PyUnicode_InternFromString("is_extended_id");
@@ -493,6 +671,12 @@ PyMODINIT_FUNC PyInit__can_frames(void)
     batch = PyType_FromSpec(&batch_spec);
     if (batch == NULL || PyModule_AddObject(m, "Batch", batch) < 0) {
         Py_XDECREF(batch);
+        Py_DECREF(m);
+        return NULL;
+    }
+    codec = PyType_FromSpec(&codec_spec);
+    if (codec == NULL || PyModule_AddObject(m, "Codec", codec) < 0) {
+        Py_XDECREF(codec);
         Py_DECREF(m);
         return NULL;
     }

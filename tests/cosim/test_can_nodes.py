@@ -124,7 +124,7 @@ def test_codec_is_byte_identical_to_cantools(db):
 
 def test_cantools_fallback_path_gives_same_bytes(db):
     msg = db.get_message_by_name("DriveFeedback_1")
-    fast, slow = FrameCodec(msg), FrameCodec(msg)
+    fast, slow = FrameCodec(msg), FrameCodec(msg, native=False)
     slow.compiled = False
     for vals in ([0.1234, -1.5, 45.67, 60, 1], [9.0, -99.0, 1e3, -80, 300]):
         data = fast.encode(vals)
@@ -151,8 +151,9 @@ def test_non_compilable_layout_falls_back_to_cantools(tmp_path):
     assert codec.saturations == [1]
 
 
-def test_codec_saturates_and_counts(db):
-    codec = FrameCodec(db.get_message_by_name("DriveFeedback_1"))
+@pytest.mark.parametrize("native", [True, False], ids=["C", "Python"])
+def test_codec_saturates_and_counts(db, native):
+    codec = FrameCodec(db.get_message_by_name("DriveFeedback_1"), native=native)
     out = codec.decode(codec.encode([5.0, -40.0, 1e9, -100.0, 999.0]), [0.0] * 5)
     assert out == [3.2767, -32.768, 327.67, -40.0, 255.0]
     assert codec.saturations == [1, 1, 1, 1, 1]
@@ -161,7 +162,7 @@ def test_codec_saturates_and_counts(db):
     assert codec.saturation_count == 10
     with pytest.raises(ValueError, match="NaN"):
         codec.encode([float("nan"), 0.0, 0.0, 0.0, 0.0])
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="DriveFeedback_1: 7 data bytes, the DBC says 8"):
         codec.decode(bytes(7), out)
 
 
@@ -268,6 +269,12 @@ def test_command_timeout_zero_torque(db):
     assert fresh.check_timeout(last + 10 * MS + 1)
     assert fresh.tau_setpoint == 0.0
     assert fresh.status == STATUS_ENABLED | STATUS_CMD_TIMEOUT
+    # armed at power-on (as the master's main board does), a drive that never gets a command
+    # times out 10 ms later; a command re-bases the watchdog as usual
+    armed = DriveNode(db, 1, 0)
+    armed.arm(2 * MS)
+    assert not armed.check_timeout(12 * MS) and armed.check_timeout(12 * MS + 1)
+    assert armed.timeouts == 1 and armed.status == STATUS_CMD_TIMEOUT and not armed.enabled
     # the drives on the bus timed out 10 ms after their last command
     assert d.timed_out and d.tau_setpoint == 0.0 and d.timeouts == 1
     assert ctrl.status[0] == STATUS_ENABLED | STATUS_CMD_TIMEOUT

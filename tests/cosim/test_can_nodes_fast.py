@@ -15,6 +15,7 @@ import pytest
 
 from cosim.can_db import dbc_text
 from cosim.can_nodes import CanRouter, FrameCodec, _frame, load_dbc
+from cosim.native import can_frames
 
 MESSAGE_SLOTS = (
     "timestamp",
@@ -55,8 +56,9 @@ def test_struct_decode_equals_shift_and_mask(db):
     rng = random.Random(11)
     structs = 0
     for msg in db.messages:
-        fast, slow = FrameCodec(msg), FrameCodec(msg)
+        fast, slow = FrameCodec(msg, native=False), FrameCodec(msg, native=False)
         slow._struct = None  # the shift/mask path
+        c = FrameCodec(msg) if can_frames() is not None else fast
         structs += fast._struct is not None
         n = len(fast.signal_names)
         frames = [bytes([b] * msg.length) for b in (0x00, 0xFF, 0x80, 0x7F, 0x01)]
@@ -64,6 +66,7 @@ def test_struct_decode_equals_shift_and_mask(db):
         for data in frames:
             a, b = fast.decode(data, [0.0] * n), slow.decode(data, [0.0] * n)
             assert [x.hex() for x in a] == [x.hex() for x in b]  # bits, signed zeros too
+            assert [x.hex() for x in c.decode(data, [0.0] * n)] == [x.hex() for x in a]
     # feedback frames are whole byte-aligned fields, commands (1- and 4-bit fields) are not
     names = {m.name: FrameCodec(m)._struct is not None for m in db.messages}
     assert names["DriveFeedback_1"] and not names["DriveCommand_1"] and structs >= 2
@@ -86,11 +89,17 @@ def _reference_encode(codec: FrameCodec, values) -> bytearray:
     return bytearray(x.to_bytes(codec.length, "little"))
 
 
-def test_encode_equals_clamping_value_by_value(db):
+@pytest.mark.parametrize("native", [True, False], ids=["C", "Python"])
+def test_encode_equals_clamping_value_by_value(db, native):
+    """Both compiled paths -- C (cosim/native/can_frames.c) and Python -- against the plain
+    clamping encoder, value by value, saturation counts and NaN errors included."""
+    if native and can_frames() is None:
+        pytest.skip("no C compiler or Python headers")
     rng = random.Random(12)
     specials = (math.inf, -math.inf, 0.0, -0.0, 1e300, -1e300)
     for msg in (m for m in db.messages if m.signals):  # not SYNC
-        fast, ref = FrameCodec(msg), FrameCodec(msg)
+        fast, ref = FrameCodec(msg, native=native), FrameCodec(msg, native=False)
+        assert (type(fast.encode).__name__ == "builtin_function_or_method") == native
         for _ in range(400):
             vals = []
             for s in msg.signals:
