@@ -641,6 +641,7 @@ class CanBus:
                 )
                 self._batch.now = start_ns
                 self.send = self._batch.send  # type: ignore[method-assign]
+                self.send_fd = self._batch.send_fd  # type: ignore[method-assign]
 
     # ---- timing helpers ----------------------------------------------------------------
     def frame_duration_ns(self, bits: int) -> int:
@@ -694,6 +695,11 @@ class CanBus:
         self._seq += 1
         heapq.heappush(self._future, (t_ns, self._seq, key, msg))
         self._idle = False
+
+    def send_fd(self, msg: can.Message, t_ns: int) -> None:
+        """`send` ``msg`` as a CAN FD frame with bit-rate switch (sets its flags first)."""
+        msg.is_fd = msg.bitrate_switch = True
+        self.send(msg, t_ns)
 
     def _send_fast(self, msg: can.Message, t_ns: int) -> None:
         """`send` of the fast mode: append the frame and its pattern entry to the batch (the

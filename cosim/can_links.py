@@ -48,20 +48,15 @@ class BusLink:
         self.late_commands = 0  # commands that missed their step boundary
         self.probe = Probe(self.PROBE)
         self._index = (0, 0, 0, 0)  # mechanics q, qd / electrical tau, winding temp offsets
-        send = bus.send
+        send = bus.send_fd if fd else bus.send
         if faults is not None:
 
-            def send(msg, t_ns: int, on_send=faults.on_send, bus_send=bus.send) -> None:
+            def send(msg, t_ns: int, on_send=faults.on_send, bus_send=send) -> None:
+                if fd:  # the injector sees the frame as it goes on the wire
+                    msg.is_fd = msg.bitrate_switch = True
                 ready = on_send(msg, t_ns)
                 if ready is not None:
                     bus_send(msg, ready)
-
-        if fd:
-            classic_send = send
-
-            def send(msg, t_ns: int) -> None:
-                msg.is_fd = msg.bitrate_switch = True
-                classic_send(msg, t_ns)
 
         self.send = send
 

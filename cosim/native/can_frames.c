@@ -23,7 +23,8 @@
  *       key, as cosim/can_bus.py CanBus._send_fast does; False (nothing appended) otherwise.
  *   Batch(msgs, key, fallback, fd_ok): ``push`` bound to the bus's batch lists with the bus
  *       time ``now`` (set by the bus at every advance); ``send(msg, t_ns)`` is CanBus.send
- *       in the fast mode, ``fallback(msg, t_ns)`` for all it declines.
+ *       in the fast mode, ``fallback(msg, t_ns)`` for all it declines; ``send_fd`` marks the
+ *       frame CAN FD with bit-rate switch first (CanBus.send_fd).
  *   Codec(...): FrameCodec's encode / decode (cosim/can_nodes.py), see below.
  */
 #define PY_SSIZE_T_CLEAN
@@ -406,6 +407,19 @@ static PyObject *batch_send(Batch *self, PyObject *const *args, Py_ssize_t nargs
     return PyObject_Vectorcall(self->fallback, fw, 2, NULL);
 }
 
+/* send_fd(msg, t_ns): CanBus.send_fd -- mark the frame CAN FD with bit-rate switch, then send */
+static PyObject *batch_send_fd(Batch *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (nargs != 2) {
+        PyErr_SetString(PyExc_TypeError, "send_fd(msg, t_ns)");
+        return NULL;
+    }
+    if (PyObject_SetAttr(args[0], s_fd, Py_True) < 0 ||
+        PyObject_SetAttr(args[0], s_brs, Py_True) < 0)
+        return NULL;
+    return batch_send(self, args, nargs);
+}
+
 static int batch_traverse(Batch *self, visitproc visit, void *arg)
 {
     Py_VISIT(Py_TYPE(self));
@@ -454,6 +468,7 @@ static int batch_init(Batch *self, PyObject *args, PyObject *kw)
 
 static PyMethodDef batch_methods[] = {
     {"send", (PyCFunction)(void (*)(void))batch_send, METH_FASTCALL, "CanBus.send, fast mode"},
+    {"send_fd", (PyCFunction)(void (*)(void))batch_send_fd, METH_FASTCALL, "CanBus.send_fd"},
     {NULL, NULL, 0, NULL}};
 
 static PyMemberDef batch_members[] = {

@@ -99,8 +99,8 @@ def test_the_bus_delivers_the_same_with_and_without_c(monkeypatch, cf, fidelity,
                 n = rng.choice((8, 12, 16)) if fd else 8
                 data = bytes(rng.randrange(256) for _ in range(n))
                 msg = can.Message(arbitration_id=aid, data=data, is_extended_id=False)
-                msg.is_fd = msg.bitrate_switch = fd
-                bus.send(msg, t + 100_000 * (aid & 1))
+                (bus.send_fd if fd else bus.send)(msg, t + 100_000 * (aid & 1))
+                assert msg.is_fd == msg.bitrate_switch == fd
             got += [(m.arbitration_id, bytes(m.data)) for m in bus.advance(t + 999_999)]
             got += bus.delivered_ns
         return got, bus.bits_transmitted, bus.message_stats()
