@@ -45,7 +45,10 @@ class Verdict:
 
 
 class _Reducer:
-    __slots__ = ("kind", "acc", "n")
+    """One element's running reduction; ``add`` is the kind's own method (bound once, so the
+    per-step call does no dispatch on the kind: the checks read every element every step)."""
+
+    __slots__ = ("kind", "acc", "n", "add")
 
     def __init__(self, kind: str):
         self.kind = kind
@@ -57,24 +60,37 @@ class _Reducer:
             "max_abs": 0.0,
             "mean": 0.0,
         }[kind]
+        self.add = {
+            "final": self._final,
+            "min": self._min,
+            "max": self._max,
+            "max_abs": self._max_abs,
+            "mean": self._sum,
+        }[kind]
 
-    def add(self, v: float) -> None:
-        k = self.kind
+    def _final(self, v: float) -> None:
         self.n += 1
-        if k == "final":
+        self.acc = v
+
+    def _min(self, v: float) -> None:
+        self.n += 1
+        if v < self.acc or v != v:
             self.acc = v
-        elif k == "min":
-            if v < self.acc or v != v:
-                self.acc = v
-        elif k == "max":
-            if v > self.acc or v != v:
-                self.acc = v
-        elif k == "max_abs":
-            a = abs(v)
-            if a > self.acc or v != v:
-                self.acc = a
-        else:
-            self.acc += v
+
+    def _max(self, v: float) -> None:
+        self.n += 1
+        if v > self.acc or v != v:
+            self.acc = v
+
+    def _max_abs(self, v: float) -> None:
+        self.n += 1
+        a = abs(v)
+        if a > self.acc or v != v:
+            self.acc = a
+
+    def _sum(self, v: float) -> None:
+        self.n += 1
+        self.acc += v
 
     def value(self) -> float:
         if self.n == 0:
@@ -148,14 +164,17 @@ class CheckObserver:
         self._reducers = [
             [_Reducer(s.reduce) for _ in src] for s, src in zip(specs, sources, strict=True)
         ]
-        self._after = [s.after_s for s in specs]
+        # one flat row per element: (after_s, the reducer's add, value list, index)
+        self._rows = [
+            (spec.after_s, red.add, values, idx)
+            for spec, reds, src in zip(specs, self._reducers, sources, strict=True)
+            for red, (_, values, idx) in zip(reds, src, strict=True)
+        ]
 
     def update(self, t: float) -> None:
-        for reds, src, after in zip(self._reducers, self._sources, self._after, strict=True):
-            if t < after:
-                continue
-            for red, (_, values, idx) in zip(reds, src, strict=True):
-                red.add(values[idx])
+        for after, add, values, idx in self._rows:
+            if t >= after:
+                add(values[idx])
 
     def verdicts(self) -> list[Verdict]:
         out = []
