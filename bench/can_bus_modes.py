@@ -126,14 +126,20 @@ def bit_counting(steps: list[Step], c: bool) -> int:
     return time.perf_counter_ns() - t0
 
 
+# the master's deadlines for this traffic (Master._native_deadlines): SYNC and feedback by
+# the sample instant, commands by the step boundary
+DEADLINES = {0x080: SAMPLE_NS, 0x181: SAMPLE_NS, 0x182: SAMPLE_NS}
+DEADLINES |= {0x201: STEP_NS - SAMPLE_NS - 1, 0x202: STEP_NS - SAMPLE_NS - 1}
+
+
 def make_bus(mode: str) -> CanBus:
     """A bus of the mode; "fast, no C" is the fast mode with the Python paths only."""
     if mode != "fast, no C":
-        return CanBus(fidelity=mode)
+        return CanBus(fidelity=mode, deadlines_ns=DEADLINES)
     saved = dict(native._MODULES)
     native._MODULES["can_frames"] = None
     try:
-        return CanBus(fidelity="fast")
+        return CanBus(fidelity="fast", deadlines_ns=DEADLINES)
     finally:
         native._MODULES.clear()
         native._MODULES.update(saved)

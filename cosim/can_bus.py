@@ -47,7 +47,7 @@ from __future__ import annotations
 
 import heapq
 import struct
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 
 import can
@@ -462,6 +462,7 @@ class BusWindowStats:
     bits: int  # bits of the frames delivered in the window (incl. stuffing and IFS)
     busy_ns: int  # time the bus was transmitting inside the window (exact overlap)
     max_latency_ns: int  # largest ready -> delivery time of a frame delivered in the window
+    deadline_misses: int = 0  # frames delivered in the window later than their id's deadline
 
     @property
     def load(self) -> float:
@@ -488,10 +489,11 @@ class _Pattern:
         "busy",
         "max_latency",
         "per_id",
+        "misses",
         "unfolded",
     )
 
-    def __init__(self, order, ends, bits, busy, latencies, ids):
+    def __init__(self, order, ends, bits, busy, latencies, ids, deadlines):
         self.order: tuple[int, ...] = order  # batch index of each delivered frame, in order
         self.identity = order == tuple(range(len(order)))  # delivered in send order
         self.frames = len(order)
@@ -500,17 +502,21 @@ class _Pattern:
         self.bits: int = bits
         self.busy: int = busy
         self.max_latency: int = max(latencies)
-        per: dict[int, list[int]] = {}  # id -> frames, latency sum, min, max
+        per: dict[int, list[int]] = {}  # id -> frames, latency sum, min, max, deadline misses
         for aid, lat in zip(ids, latencies, strict=True):
+            dl = deadlines.get(aid)
+            miss = 1 if dl is not None and lat > dl else 0
             s = per.get(aid)
             if s is None:
-                per[aid] = [1, lat, lat, lat]
+                per[aid] = [1, lat, lat, lat, miss]
             else:
                 s[0] += 1
                 s[1] += lat
                 s[2] = min(s[2], lat)
                 s[3] = max(s[3], lat)
+                s[4] += miss
         self.per_id = tuple((aid, *s) for aid, s in per.items())
+        self.misses = sum(s[4] for s in per.values())
         self.unfolded = 0  # hits not yet added to the per-id statistics
 
 
@@ -549,6 +555,11 @@ class CanBus:
       be a pure function of the frame (it is called once per frame at ``send``); at most
       ``pattern_cache_size`` patterns are stored (then new patterns just run exact).
 
+    ``deadlines_ns``: per arbitration id, the largest ready -> delivery time [ns] a frame of
+    that id may take; later deliveries count as deadline misses (`deadline_misses`, per id
+    in `message_stats` and `deadline_misses_by_id`, per window in `take_stats`).  A frame
+    that is never delivered (starved) is not counted: it shows as `pending`.
+
     With the default timing the bit counts (both modes) and the fast mode's ``send`` run in
     C when the helper extension builds (cosim/native.py; equal numbers, tested), else in the
     Python above.
@@ -565,6 +576,7 @@ class CanBus:
         data_bitrate_bps: int | None = None,
         fidelity: str = "exact",
         pattern_cache_size: int = 4096,
+        deadlines_ns: Mapping[int, int] | None = None,
     ):
         if bitrate_bps <= 0:
             raise ValueError(f"bitrate must be positive, got {bitrate_bps}")
@@ -608,12 +620,18 @@ class CanBus:
         self._max_latency_ns: dict[int, int] = {}  # per arbitration id, ready -> delivery
         self._min_latency_ns: dict[int, int] = {}
         self._sum_latency_ns: dict[int, int] = {}
+        # deadlines: per arbitration id, the largest ready -> delivery time a frame may take;
+        # later deliveries are deadline misses (counted per id and in total)
+        self._deadlines: dict[int, int] = dict(deadlines_ns or {})
+        self.deadline_misses = 0
+        self._misses_by_id: dict[int, int] = {}
         # window statistics (since the last take_stats)
         self._win_start_ns = start_ns
         self._win_busy0_ns = 0
         self._win_frames0 = 0
         self._win_bits0 = 0
         self._win_max_latency_ns = 0
+        self._win_misses0 = 0
         # fast mode: the batch sent since the last advance, the pattern cache
         self._batch_msgs: list[can.Message] = []
         self._batch_key: list = []  # per frame: ready - bus time, arbitration key, bits
@@ -764,6 +782,7 @@ class CanBus:
         tx = self._tx
         free = self._free_ns
         msg_bits = self._msg_bits  # C bit counts (None: Python; custom timing: None)
+        deadlines = self._deadlines
         while True:
             if tx is not None:
                 msg, start, end, r, bits, hit = tx
@@ -804,6 +823,9 @@ class CanBus:
                 self._sum_latency_ns[aid] = self._sum_latency_ns.get(aid, 0) + latency
                 if latency > self._win_max_latency_ns:
                     self._win_max_latency_ns = latency
+                if deadlines and latency > deadlines.get(aid, latency):
+                    self.deadline_misses += 1
+                    self._misses_by_id[aid] = self._misses_by_id.get(aid, 0) + 1
                 if self.tec:
                     self._success(msg)
                 tx = None
@@ -888,6 +910,8 @@ class CanBus:
         self._busy_done_ns += p.busy
         if p.max_latency > self._win_max_latency_ns:
             self._win_max_latency_ns = p.max_latency
+        if p.misses:
+            self.deadline_misses += p.misses
         if not p.unfolded:
             self._dirty.append(p)
         p.unfolded += 1  # a cache hit
@@ -931,6 +955,7 @@ class CanBus:
             self._busy_done_ns - busy0,
             latencies,
             [m.arbitration_id for m in out],
+            self._deadlines,
         )
         return out
 
@@ -987,11 +1012,14 @@ class CanBus:
         they are read: sums, minima and maxima do not depend on the order)."""
         frames, total = self._frames_by_id, self._sum_latency_ns
         lo_by_id, hi_by_id = self._min_latency_ns, self._max_latency_ns
+        misses = self._misses_by_id
         for p in self._dirty:
             k = p.unfolded
-            for aid, n, lat_sum, lo, hi in p.per_id:
+            for aid, n, lat_sum, lo, hi, miss in p.per_id:
                 frames[aid] = frames.get(aid, 0) + k * n
                 total[aid] = total.get(aid, 0) + k * lat_sum
+                if miss:
+                    misses[aid] = misses.get(aid, 0) + k * miss
                 if lo < lo_by_id.get(aid, 1 << 62):
                     lo_by_id[aid] = lo
                 if hi > hi_by_id.get(aid, -1):
@@ -1028,18 +1056,30 @@ class CanBus:
             self._fold()
         return self._sum_latency_ns
 
+    @property
+    def deadline_misses_by_id(self) -> dict[int, int]:
+        """Frames delivered later than their id's deadline, per arbitration id so far."""
+        if self._dirty:
+            self._fold()
+        return self._misses_by_id
+
     def message_stats(self) -> dict[str, dict[str, float]]:
         """Per arbitration id (hex): frames delivered and ready-to-delivery latency
-        min / mean / max [us] over the run so far."""
+        min / mean / max [us] over the run so far; for ids with a deadline also the deadline
+        [us] and the deadline misses."""
         out = {}
+        misses = self.deadline_misses_by_id
         for aid in sorted(self.frames_by_id):
             n = self.frames_by_id[aid]
-            out[f"{aid:#05x}"] = {
+            out[f"{aid:#05x}"] = st = {
                 "frames": n,
                 "latency_min_us": self.min_latency_ns[aid] / 1e3,
                 "latency_mean_us": self.sum_latency_ns[aid] / n / 1e3,
                 "latency_max_us": self.max_latency_ns[aid] / 1e3,
             }
+            if aid in self._deadlines:
+                st["deadline_us"] = self._deadlines[aid] / 1e3
+                st["deadline_misses"] = misses.get(aid, 0)
         return out
 
     @property
@@ -1068,7 +1108,9 @@ class CanBus:
             bits=self.bits_transmitted - self._win_bits0,
             busy_ns=busy - self._win_busy0_ns,
             max_latency_ns=self._win_max_latency_ns,
+            deadline_misses=self.deadline_misses - self._win_misses0,
         )
+        self._win_misses0 = self.deadline_misses
         self._win_start_ns = self._now_ns
         self._win_busy0_ns = busy
         self._win_frames0 = self.frames_delivered

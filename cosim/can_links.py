@@ -34,7 +34,8 @@ class BusLink:
     and the drives' feedback at t) and ``advance`` (steps 3 and 5: run the bus, hand the
     frames to the nodes, count late commands; returns the delivered frames)."""
 
-    PROBE = ("load", "frames", "late_commands", "timeouts")
+    # load and frames per recording period; the counts cumulative (deadline misses: the bus's)
+    PROBE = ("load", "frames", "late_commands", "timeouts", "deadline_misses")
     node_events: tuple[list, ...] = ()  # event lists the protocol's nodes append to
 
     def __init__(self, name, bus, faults, rule_index, drives, cmd_ids, fd: bool):
@@ -45,7 +46,7 @@ class BusLink:
         self.drives: tuple[int, ...] = drives
         self.router: CanRouter | None = None  # set by the protocol
         self.cmd_ids: frozenset[int] = cmd_ids
-        self.late_commands = 0  # commands that missed their step boundary
+        self._late = 0  # commands that missed their step boundary (see late_commands)
         self.probe = Probe(self.PROBE)
         self._index = (0, 0, 0, 0)  # mechanics q, qd / electrical tau, winding temp offsets
         send = bus.send_fd if fd else bus.send
@@ -59,6 +60,11 @@ class BusLink:
                     bus_send(msg, ready)
 
         self.send = send
+
+    @property
+    def late_commands(self) -> int:
+        """Commands delivered after the instant they were due (protocol-specific)."""
+        return self._late
 
     def wire(self, m_q: int, m_qd: int, e_tau: int, e_tw: int) -> None:
         """Offsets of the drives' measured values in the mechanics / electrical outputs."""
@@ -77,9 +83,9 @@ class BusLink:
 
 class NativeLink(BusLink):
     """The device's DBC protocol (cosim/can_nodes.py): at t the main board's SYNC and one
-    feedback frame per drive; a command is late if it arrives after its step boundary (in
-    the next step's delivery up to the sample instant).  The main board's commands come
-    from `NativeBoard` (one ControllerNode for all buses)."""
+    feedback frame per drive; a command is late if it arrives after its step boundary (its
+    bus deadline, `Master._native_deadlines`).  The main board's commands come from
+    `NativeBoard` (one ControllerNode for all buses)."""
 
     def __init__(self, *base, ctrl_node, drive_nodes, extra=()):
         super().__init__(*base)
@@ -105,15 +111,17 @@ class NativeLink(BusLink):
             )
             send(frame, t_ns)
 
+    @property
+    def late_commands(self) -> int:
+        """Commands delivered after their step boundary: the deadline misses of the command
+        ids (their latency, however many steps late; the bus counts them)."""
+        misses = self.bus.deadline_misses_by_id
+        return sum(misses.get(c, 0) for c in self.cmd_ids)
+
     def advance(self, t_ns: int, count_late: bool) -> list:
         bus = self.bus
         frames = bus.advance(t_ns)
         if frames:
-            if count_late:
-                cmd_ids = self.cmd_ids
-                for f in frames:
-                    if f.arbitration_id in cmd_ids:
-                        self.late_commands += 1
             self.router.deliver(frames, bus.delivered_ns)
         return frames
 
@@ -161,7 +169,7 @@ class Cia402Link(BusLink):
                     after_sync = True
                 elif after_sync:
                     if aid in cmd_ids:
-                        self.late_commands += 1
+                        self._late += 1
                     elif aid in tpdo:  # this cycle's reply to the SYNC
                         tpdo[aid] = t0
             for cycle in tpdo.values():  # a drive's TPDO from an earlier cycle (or lost)
@@ -174,7 +182,7 @@ class Cia402Link(BusLink):
                 aid = f.arbitration_id
                 if aid in cmd_ids:
                     if not any(f is m for m in sent):
-                        self.late_commands += 1
+                        self._late += 1
                 elif aid in tpdo:  # this cycle's, but after the sample: used next cycle
                     tpdo[aid] = self._t_step_ns
         return frames

@@ -706,6 +706,17 @@ class Master:
             )
         return LsBusComponent(self.fmu_path, self.n, sc.can.bitrate_bps, self.ctrl_params)
 
+    def _native_deadlines(self, drives: tuple[int, ...]) -> dict[int, int]:
+        """Deadlines (ready -> delivery, ns) of the DBC protocol's frames on a bus: SYNC and
+        feedback by the controller's sample instant, a command by its step boundary (the
+        rule of the late-command count).  CiA 402 buses have their own timing (none set)."""
+        db, sample = self.db, self.sample_ns
+        out = {db.get_message_by_name("SYNC").frame_id: sample}
+        for i in drives:
+            out[db.get_message_by_name(f"DriveFeedback_{i + 1}").frame_id] = sample
+            out[db.get_message_by_name(f"DriveCommand_{i + 1}").frame_id] = self.h_ns - sample - 1
+        return out
+
     def _bus_links(self, canopen: bool = False) -> list[BusLink]:
         """The buses of the scenario's layout (``can.buses``; default: one bus ``can0`` at
         ``can.bitrate_bps`` with every drive), each with the fault rules that name it or no
@@ -723,6 +734,7 @@ class Master:
             faults = None
             if rules:
                 faults = FaultInjector(tuple(_fault_rule(f) for _, f in rules), sc.seed + bi)
+            drives = tuple(d - 1 for d in spec.drives)
             bus = CanBus(
                 bitrate_bps=spec.bitrate_bps or cs.bitrate_bps,
                 name=spec.name,
@@ -730,8 +742,8 @@ class Master:
                 sender_of=lambda m: sender.get(m.arbitration_id, hex(m.arbitration_id)),
                 data_bitrate_bps=spec.data_bitrate_bps,
                 fidelity=cs.fidelity,
+                deadlines_ns=None if canopen else self._native_deadlines(drives),
             )
-            drives = tuple(d - 1 for d in spec.drives)
             fd = spec.data_bitrate_bps is not None
             rule_index = tuple(gi for gi, _ in rules)
             if canopen:
@@ -834,6 +846,7 @@ class Master:
                 "error_frames": link.bus.error_frames,
                 "frames_discarded_bus_off": link.bus.frames_discarded,
                 "late_commands": link.late_commands,
+                "deadline_misses": link.bus.deadline_misses,
                 "command_timeouts": sum(self.drives[i].timeouts for i in link.drives),
                 "unrouted_frames": link.router.unrouted,
                 **link.summary(),
@@ -986,6 +999,7 @@ class Master:
             p[1] = stats.frames
             p[2] = link.late_commands
             p[3] = sum(self.drives[i].timeouts for i in link.drives)
+            p[4] = link.bus.deadline_misses
         for gi, src in enumerate(self._group_sources):
             rec.write(gi, t_ns, [obj.y[i] for obj, i in src])
 

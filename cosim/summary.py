@@ -165,28 +165,38 @@ def _print_can(console: Console, bus_name: str, can_stats: dict) -> None:
         return
     name = f"CAN bus {bus_name}" if bus_name else "CAN bus"
     ct = Table(title=f"{name} (load {can_stats['load']:.3f})")
-    for col in ("id", "frames", "latency min (us)", "mean (us)", "max (us)"):
+    cols = ["id", "frames", "latency min (us)", "mean (us)", "max (us)"]
+    deadlines = any("deadline_us" in m for m in can_stats["messages"].values())
+    if deadlines:
+        cols += ["deadline (us)", "misses"]
+    for col in cols:
         ct.add_column(col, justify="left" if col == "id" else "right")
     for aid, m in can_stats["messages"].items():
-        ct.add_row(
+        row = [
             aid,
             str(m["frames"]),
             f"{m['latency_min_us']:.1f}",
             f"{m['latency_mean_us']:.1f}",
             f"{m['latency_max_us']:.1f}",
-        )
+        ]
+        if deadlines:
+            has = "deadline_us" in m
+            row += [f"{m['deadline_us']:.1f}" if has else "-", str(m.get("deadline_misses", "-"))]
+        ct.add_row(*row)
     console.print(ct)
     console.print(
         "  CAN errors: "
         + ", ".join(
-            f"{k.replace('_', ' ')} {can_stats[k]}"
+            f"{k.replace('_', ' ')} {can_stats[k]}"  # (older files lack some counts)
             for k in (
                 "error_frames",
                 "frames_discarded_bus_off",
                 "late_commands",
+                "deadline_misses",
                 "command_timeouts",
                 "unrouted_frames",
             )
+            if k in can_stats
         ),
         highlight=False,
     )

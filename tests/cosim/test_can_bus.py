@@ -162,6 +162,34 @@ def test_two_frames_at_t0_arbitrate_by_id():
     assert bus.max_latency_ns == {0x100: b_lo * 1000, 0x181: (b_lo + b_hi) * 1000}
 
 
+@pytest.mark.parametrize("fidelity", ["exact", "fast"])
+def test_deadline_misses_count_deliveries_later_than_the_deadline(fidelity):
+    """A frame that loses arbitration misses a deadline equal to its own transmission time;
+    one equal to its actual latency is met (latency > deadline is a miss)."""
+    lo_bits = message_frame_bits(msg(0x100, bytes(8)))
+    hi_bits = message_frame_bits(msg(0x181, bytes(8)))
+    bus = CanBus(
+        1_000_000,
+        fidelity=fidelity,
+        deadlines_ns={0x100: lo_bits * 1000, 0x181: hi_bits * 1000},  # 0x181 waits for 0x100
+    )
+    for k in range(3):  # the same pattern three times (the fast mode replays it)
+        t = k * 1_000_000
+        bus.send(msg(0x181, bytes(8)), t)
+        bus.send(msg(0x100, bytes(8)), t)
+        bus.advance(t + 999_999)
+    assert bus.deadline_misses == 3 and bus.deadline_misses_by_id == {0x181: 3}
+    stats = bus.message_stats()
+    assert stats["0x181"]["deadline_misses"] == 3 and stats["0x100"]["deadline_misses"] == 0
+    assert stats["0x181"]["deadline_us"] == hi_bits
+    assert bus.take_stats().deadline_misses == 3 and bus.take_stats().deadline_misses == 0
+    met = CanBus(1_000_000, fidelity=fidelity, deadlines_ns={0x181: (lo_bits + hi_bits) * 1000})
+    met.send(msg(0x181, bytes(8)), 0)
+    met.send(msg(0x100, bytes(8)), 0)
+    met.advance(999_999)
+    assert met.deadline_misses == 0 and "deadline_us" not in met.message_stats()["0x100"]
+
+
 def test_same_id_is_fifo():
     bus = CanBus()
     a, b = msg(0x200, bytes([1] * 8)), msg(0x200, bytes([2] * 8))

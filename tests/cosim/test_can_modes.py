@@ -41,6 +41,8 @@ def bus_state(bus: CanBus) -> tuple:
         dict(bus.max_latency_ns),
         dict(bus.sum_latency_ns),
         bus.message_stats(),
+        bus.deadline_misses,
+        dict(bus.deadline_misses_by_id),
         bus.error_frames,
         bus.frames_discarded,
         dict(bus.tec),
@@ -107,7 +109,10 @@ def run_random(seed: int, steps: int, bitrate_bps: int, data_bitrate_bps: int | 
         f = random_frame(rng, fd_ok)
         choices = [f["data"]] + [bytes(rng.randrange(256) for _ in f["data"]) for _ in range(2)]
         template.append((rng.choice((0, 0, 50_000, 300_000)), f, choices))
-    tw = Twin(bitrate_bps=bitrate_bps, data_bitrate_bps=data_bitrate_bps)
+    # deadlines on the template's ids (their own generator: the traffic stays as it was)
+    drng = random.Random(1000 + seed)
+    deadlines = {f["arbitration_id"]: drng.randrange(50_000, 600_000) for _, f, _ in template}
+    tw = Twin(bitrate_bps=bitrate_bps, data_bitrate_bps=data_bitrate_bps, deadlines_ns=deadlines)
     pending: list[tuple[int, dict]] = []  # (ready time, frame) not yet sent
     now = 0  # bus time: sends are at or after it
     for k in range(steps):
@@ -155,6 +160,7 @@ def test_random_traffic_fast_equals_exact(seed, bitrate_bps, data_bitrate_bps, r
     tw = run_random(seed, 400, bitrate_bps, data_bitrate_bps)
     assert tw.delivered > 600
     fast = tw.fast
+    assert fast.deadline_misses == tw.exact.deadline_misses > 0  # some frames were late
     assert fast.cache_misses > 0  # new patterns, overload: the exact scheduler ran
     assert (fast.cache_hits > 0) == replays  # and cached schedules were replayed
 

@@ -56,12 +56,17 @@ def test_one_bus_per_drive_gives_the_same_mechanics(tmp_path, mock_rig):
         stats = s2["can"]["buses"][name]
         assert sum(v["frames"] for v in stats["messages"].values()) == 3 * 1000
         assert 0.25 < stats["load"] < 0.33 and stats["late_commands"] == 0
-    assert 0.5 < s1["can"]["load"] < 0.6
+        assert stats["deadline_misses"] == 0
+        assert {m["deadline_misses"] for m in stats["messages"].values()} == {0}
+    assert 0.5 < s1["can"]["load"] < 0.6 and s1["can"]["deadline_misses"] == 0
+    # the deadlines: SYNC and feedback by the 0.4 ms sample, commands by the step boundary
+    msgs = s1["can"]["messages"]
+    assert [msgs[i]["deadline_us"] for i in ("0x080", "0x181", "0x201")] == [400.0, 400.0, 599.999]
     # the bus topic: one column per bus and statistic
     b = r2.topics["bus"]
     assert b.fields == tuple(
         f"{s}_{n}"
-        for s in ("load", "frames", "late_commands", "timeouts")
+        for s in ("load", "frames", "late_commands", "timeouts", "deadline_misses")
         for n in ("left", "right")
     )
     assert np.all(b.column("load_left")[1:] > 0.2) and np.all(b.column("load_right")[1:] > 0.2)

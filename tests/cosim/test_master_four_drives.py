@@ -92,6 +92,10 @@ def run(tmp_path, can_update: dict) -> dict:
         "late": m.late_commands,
         "timeouts": sum(d.timeouts for d in m.drives),
         "load": max(x.bus.load() for x in m.links),
+        "misses": sum(x.bus.deadline_misses for x in m.links),
+        "cmd_misses": sum(
+            x.bus.deadline_misses_by_id.get(c, 0) for x in m.links for c in x.cmd_ids
+        ),
     }
 
 
@@ -99,14 +103,17 @@ def test_four_drives_overload_one_bus_and_fit_on_two_or_on_can_fd(tmp_path, quad
     one = run(tmp_path, {})
     # SYNC + 4 feedback + 4 commands of 111-135 bits each do not fit in 1000 bits per step
     assert one["load"] > 0.99 and one["late"] > 100  # measured: 299 of 300 steps
+    # the statistics say the same: every late command is a deadline miss of its id
+    assert one["cmd_misses"] == one["late"] and one["misses"] >= one["late"]
     two = run(
         tmp_path,
         {"buses": (CanBusSpec(name="a", drives=(1, 2)), CanBusSpec(name="b", drives=(3, 4)))},
     )
     assert two["late"] == 0 and two["timeouts"] == 0 and two["load"] < 0.75  # measured 0.55
+    assert two["misses"] == 0
     fd = run(tmp_path, {"buses": (CanBusSpec(name="fd", drives=(1, 2, 3, 4),
                                               data_bitrate_bps=5_000_000),)})  # fmt: skip
-    assert fd["late"] == 0 and fd["timeouts"] == 0 and fd["load"] < 0.75
+    assert fd["late"] == 0 and fd["timeouts"] == 0 and fd["load"] < 0.75 and fd["misses"] == 0
 
 
 def test_the_main_board_reads_the_cop_inputs_from_the_mechanics(tmp_path, quad):
