@@ -42,6 +42,7 @@ the error is re-raised as ``StepError``.  Ctrl-C / SIGTERM do the same with stat
 
 from __future__ import annotations
 
+import bisect
 import importlib.metadata
 import json
 import math
@@ -300,6 +301,15 @@ class Master:
         mi = port_offsets(self.mech.input_ports)
         self._mi_tau = mi[dev.tau_port].start
         self._mi_belt = mi["belt_speed"].start if "belt_speed" in mi else None  # treadmill
+        self._mi_push = mi["push"].start if "push" in mi else None  # force on the trunk
+        for i, ev in enumerate(scenario.events):
+            if ev.action == "push" and self._mi_push is None:
+                self.ctrl.terminate()
+                raise ConfigError(
+                    f"{scenario.source_path}: events[{i}]: device {scenario.device} takes no "
+                    f"push (its mechanics has no `push` input); remove the event or use a "
+                    f"free-standing device (autolee2)"
+                )
         eo = port_offsets(self.elec.output_ports)
         self._e_tau = eo["tau_joint"].start
         self._e_tw = eo["t_winding_degC"].start
@@ -933,7 +943,10 @@ class Master:
             soc_tolerance=e.soc_tolerance,
             temperature_tolerance_K=e.temperature_tolerance_K,
             cutoff_margin_V=e.cutoff_margin_V,
-            event_times_s=tuple(ev.at_s for ev in sc.events),
+            # a push ends too: no jump across either instant
+            event_times_s=tuple(
+                t for ev in sc.events for t in (ev.at_s, ev.at_s + (ev.duration_s or 0.0))
+            ),
         )
 
     def _step(self, k: int) -> None:
@@ -1020,6 +1033,14 @@ class Master:
             if ev.action == "set_parameter":
                 self.ctrl.set_parameter(ev.parameter, ev.value, t)
                 extra = {"parameter": ev.parameter}
+            elif ev.action == "push":
+                force = ev.force_N
+                self.mech.u[self._mi_push : self._mi_push + 3] = force
+                extra = {"force_N": list(force), "duration_s": ev.duration_s}
+                if any(force):  # its end: the same event with zero force, in time order
+                    end = ev.model_copy(update={"at_s": ev.at_s + ev.duration_s,
+                                                "force_N": (0.0, 0.0, 0.0)})  # fmt: skip
+                    bisect.insort(self._events, end, key=_event_time)
             rec.write_json(
                 "/events",
                 round(t * 1e9),
@@ -1055,6 +1076,10 @@ def _fault_rule(f) -> FaultRule:
 
 def _delivery_time(msg) -> float:
     return msg.timestamp
+
+
+def _event_time(ev) -> float:
+    return ev.at_s
 
 
 def _as_dict(obj) -> dict:

@@ -192,20 +192,37 @@ class EnduranceSpec(_Strict):
 
 
 class EventSpec(_Strict):
-    """A scenario event that fires once at ``at_s`` (simulated time)."""
+    """A scenario event that fires once at ``at_s`` (simulated time; events take effect from
+    the step after it).  ``push``: a force pulse of ``force_N`` (x forward, y left, z up [N],
+    world frame) on the device's trunk / waist for ``duration_s``, for devices whose
+    mechanics has a ``push`` input."""
 
     at_s: Annotated[float, Field(ge=0.0)]
-    action: Literal["set_belt_speed", "set_mode", "set_parameter"]
-    value: float
+    action: Literal["set_belt_speed", "set_mode", "set_parameter", "push"]
+    value: float | None = None  # every action but push
     # set_parameter: the name of a tunable parameter of the controller FMU
     parameter: str | None = None
+    # push: the force vector and the pulse length
+    force_N: tuple[float, float, float] | None = None
+    duration_s: Annotated[float, Field(gt=0.0)] | None = None
 
     @model_validator(mode="after")
-    def _parameter_named(self) -> EventSpec:
+    def _fields_of_the_action(self) -> EventSpec:
         if (self.action == "set_parameter") != (self.parameter is not None):
             raise ValueError(
                 "give `parameter` (a tunable controller parameter) with action set_parameter, "
                 "and only with it"
+            )
+        push = self.action == "push"
+        if push != (self.force_N is not None) or push != (self.duration_s is not None):
+            raise ValueError(
+                "give `force_N: [x, y, z]` (N) and `duration_s` with action push, and only with it"
+            )
+        if push == (self.value is not None):
+            raise ValueError(
+                "a push takes no `value` (use force_N)"
+                if push
+                else f"action {self.action} needs a `value`"
             )
         return self
 

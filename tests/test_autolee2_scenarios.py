@@ -6,6 +6,7 @@ the tilt sends it, and the MCAP holds what the issue asks for."""
 
 import pytest
 
+from cosim.component import port_offsets
 from cosim.errors import ConfigError
 from cosim.master import Master, run_scenario
 from cosim.results import read_run
@@ -92,6 +93,51 @@ def test_an_event_on_a_fixed_parameter_names_the_file_and_event():
 def test_set_parameter_needs_the_parameter_name():
     with pytest.raises(ValueError, match="give `parameter`"):
         EventSpec(at_s=1.0, action="set_parameter", value=0.1)
+
+
+def test_push_events_are_validated(tmp_path):
+    with pytest.raises(ValueError, match="give `force_N"):
+        EventSpec(at_s=1.0, action="push", duration_s=0.2)
+    with pytest.raises(ValueError, match="takes no `value`"):
+        EventSpec(at_s=1.0, action="push", value=1.0, force_N=(0, 100, 0), duration_s=0.2)
+    with pytest.raises(ValueError, match="needs a `value`"):
+        EventSpec(at_s=1.0, action="set_mode")
+    with pytest.raises(ValueError, match="greater than 0"):
+        EventSpec(at_s=1.0, action="push", force_N=(0, 100, 0), duration_s=0.0)
+    lipe = load_scenario(SCENARIOS / "lipe_treadmill_quick.yaml")
+    push = EventSpec(at_s=0.5, action="push", force_N=(50.0, 0.0, 0.0), duration_s=0.1)
+    lipe = lipe.model_copy(update={"events": (push,), "duration_s": 1.0})
+    with pytest.raises(ConfigError, match=r"events\[0\]: device lipe takes no push"):
+        Master(lipe, tmp_path / "x.mcap")
+
+
+def test_a_push_event_in_the_full_co_simulation(tmp_path):
+    """The lateral push of the test above as a scenario event, through drives and CAN: the
+    CoM modification keeps the ZMP inside the polygon with the scenarios' 2 cm margin, and
+    without it the margin is lost (measured: 30.6 mm with, 18.4 mm without; 320 N: 12.7 and
+    8.3 mm, beyond what the modification can hold)."""
+    sc = load_scenario(SCENARIOS / "autolee2_tilt.yaml")
+    push = EventSpec(at_s=1.0, action="push", force_N=(0.0, 280.0, 0.0), duration_s=0.2)
+
+    def least_margin(mod: int) -> tuple[float, list]:
+        params = {**sc.controller.parameters, "com_modification": mod}
+        ctrl = sc.controller.model_copy(update={"parameters": params})
+        run = sc.model_copy(
+            update={"duration_s": 3.0, "checks": (), "events": (push,), "controller": ctrl}
+        )
+        m = Master(run, tmp_path / f"push{mod}.mcap")
+        k = port_offsets(m.mech.output_ports)["zmp_margin"].start
+        margins = []
+        m.step_hooks.append(lambda t: margins.append(m.mech.y[k]) if t > 0.05 else None)
+        assert m.run(progress=False).status == "completed"
+        events = [d for _, d in read_run(tmp_path / f"push{mod}.mcap").json["/events"]]
+        return min(margins), events
+
+    on, events = least_margin(1)
+    off, _ = least_margin(0)
+    pushes = [(e["t_s"], e["force_N"]) for e in events if e["kind"] == "push"]
+    assert pushes == [(1.0, [0.0, 280.0, 0.0]), (pytest.approx(1.2), [0.0, 0.0, 0.0])]
+    assert on >= 0.02 > off
 
 
 def _pushed(com_modification: int, push_N: float = 280.0) -> tuple[float, float]:
