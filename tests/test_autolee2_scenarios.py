@@ -6,7 +6,6 @@ the tilt sends it, and the MCAP holds what the issue asks for."""
 
 import pytest
 
-from cosim.component import port_offsets
 from cosim.errors import ConfigError
 from cosim.master import Master, run_scenario
 from cosim.results import read_run
@@ -111,33 +110,28 @@ def test_push_events_are_validated(tmp_path):
         Master(lipe, tmp_path / "x.mcap")
 
 
-def test_a_push_event_in_the_full_co_simulation(tmp_path):
-    """The lateral push of the test above as a scenario event, through drives and CAN: the
-    CoM modification keeps the ZMP inside the polygon with the scenarios' 2 cm margin, and
-    without it the margin is lost (measured: 30.6 mm with, 18.4 mm without; 320 N: 12.7 and
+def test_the_push_scenario_recovers_with_the_com_modification_and_not_without(tmp_path):
+    """scenarios/autolee2_push.yaml: the lateral push of the test above as scenario events,
+    through drives and CAN.  With the CoM modification every check passes (the ZMP keeps the
+    2 cm margin and returns to the centre); without it the first push already takes the
+    margin (measured on the first push: 30.6 mm with, 18.4 mm without; 320 N: 12.7 and
     8.3 mm, beyond what the modification can hold)."""
-    sc = load_scenario(SCENARIOS / "autolee2_tilt.yaml")
-    push = EventSpec(at_s=1.0, action="push", force_N=(0.0, 280.0, 0.0), duration_s=0.2)
-
-    def least_margin(mod: int) -> tuple[float, list]:
-        params = {**sc.controller.parameters, "com_modification": mod}
-        ctrl = sc.controller.model_copy(update={"parameters": params})
-        run = sc.model_copy(
-            update={"duration_s": 3.0, "checks": (), "events": (push,), "controller": ctrl}
-        )
-        m = Master(run, tmp_path / f"push{mod}.mcap")
-        k = port_offsets(m.mech.output_ports)["zmp_margin"].start
-        margins = []
-        m.step_hooks.append(lambda t: margins.append(m.mech.y[k]) if t > 0.05 else None)
-        assert m.run(progress=False).status == "completed"
-        events = [d for _, d in read_run(tmp_path / f"push{mod}.mcap").json["/events"]]
-        return min(margins), events
-
-    on, events = least_margin(1)
-    off, _ = least_margin(0)
-    pushes = [(e["t_s"], e["force_N"]) for e in events if e["kind"] == "push"]
-    assert pushes == [(1.0, [0.0, 280.0, 0.0]), (pytest.approx(1.2), [0.0, 0.0, 0.0])]
-    assert on >= 0.02 > off
+    sc = load_scenario(SCENARIOS / "autolee2_push.yaml")
+    on = run_scenario(sc, tmp_path / "on.mcap", progress=False)
+    assert on.status == "completed" and on.passed, [v.message for v in on.verdicts if not v.ok]
+    events = [d for _, d in read_run(tmp_path / "on.mcap").json["/events"]]
+    pushes = [(round(e["t_s"], 6), e["force_N"]) for e in events if e["kind"] == "push"]
+    assert pushes == [(1.0, [0.0, 280.0, 0.0]), (1.2, [0.0, 0.0, 0.0]),
+                      (3.5, [0.0, -280.0, 0.0]), (3.7, [0.0, 0.0, 0.0])]  # fmt: skip
+    params = {**sc.controller.parameters, "com_modification": 0}
+    ctrl = sc.controller.model_copy(update={"parameters": params})
+    off = run_scenario(
+        sc.model_copy(update={"controller": ctrl, "duration_s": 3.0}),
+        tmp_path / "off.mcap",
+        progress=False,
+    )
+    margin = {v.name: v for v in off.verdicts}["zmp_in_support"]
+    assert not margin.ok and margin.value < 0.02
 
 
 def _pushed(com_modification: int, push_N: float = 280.0) -> tuple[float, float]:
