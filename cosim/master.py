@@ -350,7 +350,24 @@ class Master:
         self.result_path = scenario.result_path(result_path)
         self.belt_target = scenario.gait.speed_mps
         self.mode = scenario.controller.mode
-        self._events = sorted(scenario.events, key=lambda e: e.at_s)
+        # time-triggered events, and those that then wait for a gait phase (own list: a
+        # waiting one must not hold back the others)
+        self._events = sorted((e for e in scenario.events if e.at_phase is None), key=_event_time)
+        self._phase_events = sorted(
+            (e for e in scenario.events if e.at_phase is not None), key=_event_time
+        )
+        self._c_phase = None
+        if self._phase_events:
+            co = port_offsets(self.ctrl.output_ports)
+            if "phase" not in co:
+                self.ctrl.terminate()
+                i = next(i for i, e in enumerate(scenario.events) if e.at_phase is not None)
+                raise ConfigError(
+                    f"{scenario.source_path}: events[{i}]: at_phase needs a controller with "
+                    f"a `phase` output ({self.fmu_path.name} has none); use at_s alone"
+                )
+            self._c_phase = co["phase"].start
+        self._phase_prev = 0.0
 
     # -- signal groups ------------------------------------------------------------------
     def _signal_groups(self) -> tuple[list[SignalGroup], list[list[tuple[object, int]]]]:
@@ -570,6 +587,8 @@ class Master:
                     self._record(rec, g * self.h_ns)
                 if self._events and self._events[0].at_s <= t_next + 1e-12:
                     self._fire_events(rec, t_next)
+                if self._phase_events:
+                    self._fire_phase_events(rec, t_next)
                 if self.elec.events:  # brake chopper, drive undervoltage transitions
                     self._electrical_events(rec, off * self.h)
                 if self.can_events or self._bus_events_pending():
@@ -1024,28 +1043,46 @@ class Master:
 
     def _fire_events(self, rec: McapRecorder, t: float) -> None:
         while self._events and self._events[0].at_s <= t + 1e-12:
-            ev = self._events.pop(0)
-            if ev.action == "set_belt_speed":
-                self.belt_target = ev.value
-            elif ev.action == "set_mode":
-                self.mode = int(ev.value)
-            extra = {}
-            if ev.action == "set_parameter":
-                self.ctrl.set_parameter(ev.parameter, ev.value, t)
-                extra = {"parameter": ev.parameter}
-            elif ev.action == "push":
-                force = ev.force_N
-                self.mech.u[self._mi_push : self._mi_push + 3] = force
-                extra = {"force_N": list(force), "duration_s": ev.duration_s}
-                if any(force):  # its end: the same event with zero force, in time order
-                    end = ev.model_copy(update={"at_s": ev.at_s + ev.duration_s,
-                                                "force_N": (0.0, 0.0, 0.0)})  # fmt: skip
-                    bisect.insort(self._events, end, key=_event_time)
-            rec.write_json(
-                "/events",
-                round(t * 1e9),
-                {"t_s": t, "kind": ev.action, "value": ev.value, **extra},
-            )
+            self._apply_event(rec, self._events.pop(0), t)
+
+    def _fire_phase_events(self, rec: McapRecorder, t: float) -> None:
+        """Armed phase events (at_s passed) fire when the controller's phase output passed
+        their phase during the step just ended (prev < x <= now, across the wrap too)."""
+        prev, now = self._phase_prev, self.ctrl.y[self._c_phase]
+        self._phase_prev = now
+        for ev in [e for e in self._phase_events if e.at_s <= t + 1e-12]:
+            x = ev.at_phase
+            if (prev < x <= now) if now >= prev else (x > prev or x <= now):
+                self._phase_events.remove(ev)
+                self._apply_event(rec, ev, t)
+
+    def _apply_event(self, rec: McapRecorder, ev, t: float) -> None:
+        """One event at the end of the step ending at t: its action, then its /events record."""
+        if ev.action == "set_belt_speed":
+            self.belt_target = ev.value
+        elif ev.action == "set_mode":
+            self.mode = int(ev.value)
+        extra = {}
+        if ev.action == "set_parameter":
+            self.ctrl.set_parameter(ev.parameter, ev.value, t)
+            extra = {"parameter": ev.parameter}
+        elif ev.action == "push":
+            force = ev.force_N
+            self.mech.u[self._mi_push : self._mi_push + 3] = force
+            extra = {"force_N": list(force), "duration_s": ev.duration_s}
+            if any(force):  # its end: the same event with zero force, in time order
+                start = ev.at_s if ev.at_phase is None else t
+                end = ev.model_copy(update={"at_s": start + ev.duration_s, "at_phase": None,
+                                            "force_N": (0.0, 0.0, 0.0)})  # fmt: skip
+                bisect.insort(self._events, end, key=_event_time)
+        if ev.at_phase is not None:
+            extra["at_phase"] = ev.at_phase
+            extra["phase"] = self._phase_prev  # the controller's phase at the firing step
+        rec.write_json(
+            "/events",
+            round(t * 1e9),
+            {"t_s": t, "kind": ev.action, "value": ev.value, **extra},
+        )
 
 
 def _bus_layout(sc: Scenario, n: int) -> tuple[CanBusSpec, ...]:

@@ -193,11 +193,14 @@ class EnduranceSpec(_Strict):
 
 class EventSpec(_Strict):
     """A scenario event that fires once at ``at_s`` (simulated time; events take effect from
-    the step after it).  ``push``: a force pulse of ``force_N`` (x forward, y left, z up [N],
-    world frame) on the device's trunk / waist for ``duration_s``, for devices whose
-    mechanics has a ``push`` input."""
+    the step after it) -- or, with ``at_phase``, at the first step from ``at_s`` on in which
+    the controller's gait ``phase`` output (0..1 per gait cycle) reaches ``at_phase``.
+    ``push``: a force pulse of ``force_N`` (x forward, y left, z up [N], world frame) on the
+    device's trunk / waist for ``duration_s``, for devices whose mechanics has a ``push``
+    input."""
 
     at_s: Annotated[float, Field(ge=0.0)]
+    at_phase: Annotated[float, Field(ge=0.0, lt=1.0)] | None = None
     action: Literal["set_belt_speed", "set_mode", "set_parameter", "push"]
     value: float | None = None  # every action but push
     # set_parameter: the name of a tunable parameter of the controller FMU
