@@ -704,10 +704,14 @@ class Master:
 
         return around_faults
 
-    def can_interface(self, bus: str | None = None) -> SimulatedCanInterface:
+    def can_interface(
+        self, bus: str | None = None, receive_own_messages: bool = True
+    ) -> SimulatedCanInterface:
         """A python-can BusABC on one of this run's simulated buses (default: the first;
         cosim/can_interface.py)."""
-        return SimulatedCanInterface(self.buses[bus] if bus else self.bus)
+        return SimulatedCanInterface(
+            self.buses[bus] if bus else self.bus, receive_own_messages=receive_own_messages
+        )
 
     @property
     def late_commands(self) -> int:
