@@ -35,6 +35,21 @@ import can
 from cosim.can_bus import CanBus
 
 
+def received_copy(m: can.Message, offset_s: float = 0.0) -> can.Message:
+    """A receiver's copy of a delivered frame (the bus's own object goes on to the nodes):
+    id, format, CAN FD flags, data and channel, timestamp moved by ``offset_s``."""
+    return can.Message(
+        timestamp=m.timestamp + offset_s,
+        arbitration_id=m.arbitration_id,
+        is_extended_id=m.is_extended_id,
+        is_fd=m.is_fd,
+        bitrate_switch=m.bitrate_switch,
+        data=bytes(m.data),
+        channel=m.channel,
+        is_rx=True,
+    )
+
+
 class SimulatedCanInterface(can.BusABC):
     """python-can bus on a :class:`cosim.can_bus.CanBus` (see the module docstring)."""
 
@@ -66,19 +81,7 @@ class SimulatedCanInterface(can.BusABC):
             if self._own and id(m) in self._own:
                 self._own.discard(id(m))
                 continue
-            return (
-                can.Message(
-                    timestamp=m.timestamp,
-                    arbitration_id=m.arbitration_id,
-                    is_extended_id=m.is_extended_id,
-                    is_fd=m.is_fd,
-                    bitrate_switch=m.bitrate_switch,
-                    data=bytes(m.data),
-                    channel=m.channel,
-                    is_rx=True,
-                ),
-                False,
-            )
+            return received_copy(m), False
         return None, False
 
     def shutdown(self) -> None:

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import can
 
+from cosim.can_interface import received_copy
 from cosim.errors import ConfigError
 
 
@@ -37,18 +38,7 @@ class CanLog:
     def write(self, frames: Sequence[can.Message], offset_s: float) -> None:
         on = self._writer.on_message_received
         for m in frames:
-            on(
-                can.Message(
-                    timestamp=m.timestamp + offset_s,
-                    arbitration_id=m.arbitration_id,
-                    is_extended_id=m.is_extended_id,
-                    is_fd=m.is_fd,
-                    bitrate_switch=m.bitrate_switch,
-                    data=bytes(m.data),
-                    channel=m.channel,
-                    is_rx=True,
-                )
-            )
+            on(received_copy(m, offset_s))
         self.frames += len(frames)
 
     def close(self) -> None:
