@@ -646,7 +646,6 @@ class CanBus:
         # Python).  With a custom timing function the bus must call it, so no C then.
         native = None if self._custom_timing else can_frames()
         self._msg_bits = native.msg_bits if native is not None else None
-        self._fd_ok = self.data_bitrate_bps is not None
         self._batch = None  # fast mode's send in C, on _batch_msgs / _batch_key (kept lists)
         self._hits_folded = 0  # fast mode: cache hits already in the per-id statistics
         self.cache_misses = 0  # fast mode: advances with a batch that ran the exact scheduler
@@ -654,8 +653,9 @@ class CanBus:
             self.send = self._send_fast  # type: ignore[method-assign]
             self.advance = self._advance_fast  # type: ignore[method-assign]
             if native is not None:
+                fd_ok = self.data_bitrate_bps is not None
                 self._batch = native.Batch(
-                    self._batch_msgs, self._batch_key, self._send_fast, self._fd_ok
+                    self._batch_msgs, self._batch_key, self._send_fast, fd_ok
                 )
                 self._batch.now = start_ns
                 self.send = self._batch.send  # type: ignore[method-assign]

@@ -52,8 +52,8 @@ class BusLink:
         send = bus.send_fd if fd else bus.send
         if faults is not None:
 
-            def send(msg, t_ns: int, on_send=faults.on_send, bus_send=send) -> None:
-                if fd:  # the injector sees the frame as it goes on the wire
+            def send(msg, t_ns: int, on_send=faults.on_send, bus_send=bus.send) -> None:
+                if fd:  # the injector sees the frame as it goes on the wire (FD flags set)
                     msg.is_fd = msg.bitrate_switch = True
                 ready = on_send(msg, t_ns)
                 if ready is not None:

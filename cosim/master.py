@@ -1062,12 +1062,12 @@ class Master:
 
     def _apply_event(self, rec: McapRecorder, ev, t: float) -> None:
         """One event at the end of the step ending at t: its action, then its /events record."""
+        extra = {}
         if ev.action == "set_belt_speed":
             self.belt_target = ev.value
         elif ev.action == "set_mode":
             self.mode = int(ev.value)
-        extra = {}
-        if ev.action == "set_parameter":
+        elif ev.action == "set_parameter":
             self.ctrl.set_parameter(ev.parameter, ev.value, t)
             extra = {"parameter": ev.parameter}
         elif ev.action == "push":
