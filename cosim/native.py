@@ -2,11 +2,14 @@
 
 ``can_frames()`` returns the CPython extension ``_can_frames`` (cosim/native/can_frames.c:
 exact bit counts of classic and CAN FD frames, the twin of cosim/can_bus.py ``frame_bits`` /
-``fd_bits``, and the fast bus mode's ``send``), compiled with the system C compiler against
+``fd_bits``, and the fast bus mode's ``send``) and ``joints()`` the extension ``_joints``
+(cosim/native/joints.c: the per-joint loops of the electrical step, the twin of
+electrical/system.py's written-out hot path), each compiled with the system C compiler against
 this interpreter's headers into ``cosim/native/build/`` the first time it is needed (and again
 when the source is newer), or ``None`` when that is not possible (no compiler or headers, a
 read-only install) or ``EXOCOSIM_NO_NATIVE`` is set: the callers then use the Python
-implementation, which gives the same numbers (tests/cosim/test_can_native.py).
+implementation, which gives the same numbers (tests/cosim/test_can_native.py,
+tests/electrical/test_joints_native.py).
 """
 
 from __future__ import annotations
@@ -39,8 +42,10 @@ def _build(name: str) -> ModuleType | None:
             so.parent.mkdir(parents=True, exist_ok=True)
             fd, tmp = tempfile.mkstemp(suffix=".so", dir=so.parent)
             os.close(fd)
+            # no fused multiply-add: the same doubles as the Python twins
+            flags = ["-O2", "-ffp-contract=off", "-fPIC", "-shared", f"-I{include}"]
             res = subprocess.run(
-                [cc, "-O2", "-fPIC", "-shared", f"-I{include}", "-o", tmp, str(src)],
+                [cc, *flags, "-o", tmp, str(src), "-lm"],
                 capture_output=True,
                 text=True,
                 timeout=120,
@@ -63,9 +68,17 @@ def _build(name: str) -> ModuleType | None:
         return None
 
 
+def _module(name: str) -> ModuleType | None:
+    if name not in _MODULES:
+        _MODULES[name] = None if os.environ.get("EXOCOSIM_NO_NATIVE") else _build(name)
+    return _MODULES[name]
+
+
 def can_frames() -> ModuleType | None:
     """The ``_can_frames`` extension (module docstring), or None: use the Python path."""
-    if "can_frames" not in _MODULES:
-        off = os.environ.get("EXOCOSIM_NO_NATIVE")
-        _MODULES["can_frames"] = None if off else _build("can_frames")
-    return _MODULES["can_frames"]
+    return _module("can_frames")
+
+
+def joints() -> ModuleType | None:
+    """The ``_joints`` extension (module docstring), or None: use the Python path."""
+    return _module("joints")

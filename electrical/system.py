@@ -59,6 +59,7 @@ from typing import Any, ClassVar
 
 from cosim.component import Port, flat_size, port_offsets
 from cosim.errors import ConfigError, StepError
+from cosim.native import joints as native_joints
 from electrical.battery import Battery, BatteryParams
 from electrical.drive import DriveParams, MotorDrive
 from electrical.gear_compliance import GearCompliance
@@ -393,6 +394,7 @@ class ElectricalSystem:
         self._act = tuple(acts)
         self._zoh_h = -1.0  # step length of the cached ZOH factors in _upd (set by step)
         self._upd: tuple = ()
+        self._native = None  # the C joint loops for _upd's h (_set_zoh)
         o = self._off
         names = [p.name for p in self.output_ports]
         k0 = o["v_bus"]
@@ -446,6 +448,20 @@ class ElectricalSystem:
                 self.motors, self.drives, self.gears, self.gear_avg, self.compliance, strict=True
             )
         )
+        # the C twin of the two joint loops (rigid gears; None: the Python loops below)
+        native = native_joints()
+        self._native = None
+        if native is not None and all(c is None for c in self.compliance):
+            self._native = native.Joints(
+                self._act,
+                self._upd,
+                (self._i, self._tau, self._wm, self._pm, self._pmech, self._pcu, self._pfr,
+                 self._lim),
+                (self.y, self._k_vectors, self._k_joint),
+                self.params.baseline_power_W,
+                h,
+                self.events,
+            )  # fmt: skip
 
     # -- Component protocol ------------------------------------------------------------
     def initialize(self, t0: float) -> None:  # t0 unused: the model is time-invariant
@@ -485,6 +501,8 @@ class ElectricalSystem:
         self._write(i_b, v)
 
     def step(self, t: float, h: float) -> None:
+        if h != self._zoh_h:
+            self._set_zoh(h)
         bat = self.battery
         enabled = not bat.cutoff
         p_bus = self._actuators(enabled, t)
@@ -536,9 +554,49 @@ class ElectricalSystem:
         t_amb = params.ambient_degC
         f_skin = params.skin_temperature_fraction
         bat.step(i_b, h, t_amb)
-        # slow states of each joint, then its outputs (as _write, merged into one loop)
-        if h != self._zoh_h:
-            self._set_zoh(h)
+        y = self.y
+        if self._native is not None:
+            self._native.update(t, v_bus, t_amb, f_skin)
+        else:
+            self._joint_updates(t, h, v_bus, t_amb, f_skin)
+        self._v_bus = v_bus
+        self._i_b = i_b
+        soc, soe, ocv, cutoff, t_batt, e_rc = bat.outputs()
+        y[self._k_scalars] = (
+            v_bus,
+            v_bus / bat.p.cells_in_series,
+            i_b,
+            soc,
+            soe,
+            ocv,
+            v_bus * i_b,
+            e,
+            cutoff,
+            t_batt,
+            p_cu,
+            p_fr,
+            p_drive,
+            p_gear,
+            p_chop,
+            p_comp,
+            p_loss_batt,
+            p_base,
+            es["loss_batt"],
+            es["baseline"],
+            es["loss_drive"],
+            es["loss_chopper"],
+            es["loss_copper"],
+            es["loss_motor_friction"],
+            es["loss_gear"],
+            es["compliance"],
+            es["mech_joint"],
+            e_rc,
+        )
+        if self._win is not None:
+            self._win.add(self, i_b, h)
+
+    def _joint_updates(self, t: float, h: float, v_bus: float, t_amb: float, f_skin: float):
+        """Slow states of each joint, then its outputs (as _write, merged into one loop)."""
         y = self.y
         pcu, pfr, cur, tau, wm = self._pcu, self._pfr, self._i, self._tau, self._wm
         kw, kh, ks, ke, kz, ka = self._k_joint
@@ -586,8 +644,6 @@ class ElectricalSystem:
             )
             den = avg._den
             y[ka + j] = (avg._num / den) ** (1.0 / 3.0) if den > 0.0 else 0.0
-        self._v_bus = v_bus
-        self._i_b = i_b
         (a0, b0), (a1, b1), (a2, b2), (a3, b3), (a4, b4), (a5, b5) = self._k_vectors
         y[a0:b0] = tau
         y[a1:b1] = cur
@@ -595,39 +651,6 @@ class ElectricalSystem:
         y[a3:b3] = self._pm
         y[a4:b4] = self._pmech
         y[a5:b5] = self._lim
-        soc, soe, ocv, cutoff, t_batt, e_rc = bat.outputs()
-        y[self._k_scalars] = (
-            v_bus,
-            v_bus / bat.p.cells_in_series,
-            i_b,
-            soc,
-            soe,
-            ocv,
-            v_bus * i_b,
-            e,
-            cutoff,
-            t_batt,
-            p_cu,
-            p_fr,
-            p_drive,
-            p_gear,
-            p_chop,
-            p_comp,
-            p_loss_batt,
-            p_base,
-            es["loss_batt"],
-            es["baseline"],
-            es["loss_drive"],
-            es["loss_chopper"],
-            es["loss_copper"],
-            es["loss_motor_friction"],
-            es["loss_gear"],
-            es["compliance"],
-            es["mech_joint"],
-            e_rc,
-        )
-        if self._win is not None:
-            self._win.add(self, i_b, h)
 
     def terminate(self) -> None:
         pass
@@ -643,8 +666,15 @@ class ElectricalSystem:
         """Per-joint currents, torques and powers for the step; returns the bus power.
 
         The part relations are written out (see :meth:`_hot_path_setup`); each block names
-        the method whose expressions it repeats.
+        the method whose expressions it repeats.  With rigid gears the C twin computes them
+        (cosim/native/joints.c); it declines non-finite inputs, which this path reports.
         """
+        if self._native is not None:
+            r = self._native.actuators(self.u, enabled, self._v_bus)
+            if r is not None:
+                p_bus, p_drive, p_gear, p_cu_sum, p_fr_sum, p_mech_sum = r
+                self._sink_powers(p_drive, p_gear, 0.0, p_cu_sum, p_fr_sum, p_mech_sum)
+                return p_bus
         u, n = self.u, self.n
         n2 = 2 * n
         v_bus = self._v_bus
@@ -758,15 +788,18 @@ class ElectricalSystem:
             p_fr_sum += p_fr
             p_mech_sum += p_mech
             p_bus += p_in
+        self._sink_powers(p_drive, p_gear, p_comp, p_cu_sum, p_fr_sum, p_mech_sum)
+        return p_bus
+
+    def _sink_powers(self, p_drive, p_gear, p_comp, p_cu, p_fr, p_mech) -> None:
         ps = self._p
-        ps["baseline"] = p_base
+        ps["baseline"] = self.params.baseline_power_W
         ps["loss_drive"] = p_drive
         ps["loss_gear"] = p_gear
         ps["compliance"] = p_comp
-        ps["loss_copper"] = p_cu_sum
-        ps["loss_motor_friction"] = p_fr_sum
-        ps["mech_joint"] = p_mech_sum
-        return p_bus
+        ps["loss_copper"] = p_cu
+        ps["loss_motor_friction"] = p_fr
+        ps["mech_joint"] = p_mech
 
     def _write(self, i_b: float, v_bus: float) -> None:
         y, o, n, bat = self.y, self._off, self.n, self.battery

@@ -6,7 +6,8 @@ drive, gear, thermal and battery methods); every output, state and event must st
 bit identical over runs that visit every branch: current and voltage limits, overspeed,
 the i^2 t fold-back, regeneration and the brake chopper, backdriving, undervoltage cut-out
 and recovery, battery cutoff and brown-out, compliant gears, three different actuators,
-and a change of the step length (the cached ZOH factors).
+and a change of the step length (the cached ZOH factors).  Every test runs twice: with the
+C twin of the joint loops (cosim/native/joints.c, rigid gears) and with the Python loops.
 """
 
 import dataclasses
@@ -16,7 +17,9 @@ import struct
 
 import pytest
 
+import electrical.system as system_module
 from cosim.errors import StepError
+from cosim.native import joints as native_joints
 from electrical.system import (
     LIPE_ELECTRICAL_YAML,
     PARTS_DIR,
@@ -27,6 +30,15 @@ from electrical.system import (
 
 LIPE = ElectricalParams.from_yaml(LIPE_ELECTRICAL_YAML)
 MHLRR = ElectricalParams.from_yaml(PARTS_DIR / "mhlrr_electrical.yaml")
+
+
+@pytest.fixture(autouse=True, params=["native", "python"])
+def joint_loops(request, monkeypatch):
+    if request.param == "native" and native_joints() is None:
+        pytest.skip("the C helper cannot be built here")
+    if request.param == "python":
+        monkeypatch.setattr(system_module, "native_joints", lambda: None)
+    return request.param
 
 
 class MethodComposed(ElectricalSystem):
@@ -227,6 +239,9 @@ def run_pair(params, n, inputs, compliance=False, h_of=lambda k: 0.001):
     ref = MethodComposed(params, n, gear_compliance=compliance)
     assert bits(fast.y) == bits(ref.y)
     t = 0.0
+    fast._set_zoh(h_of(0))
+    expect_c = system_module.native_joints() is not None and not compliance
+    assert (fast._native is not None) == expect_c
     for k, row in enumerate(inputs):
         h = h_of(k)
         fast.u[:] = row
