@@ -3,8 +3,9 @@
     .venv/bin/python bench/memory_long_run.py [--seconds 600] [--scenario FILE]
 
 Runs the scenario (default: the LIPE 4.5 h endurance scenario in full fidelity, cut to
-``--seconds`` simulated seconds; results to a temporary MCAP) and samples the process's
-resident set size (/proc/self/statm) every 10 simulated seconds from a step hook.  Reports
+``--seconds`` simulated seconds; results to a temporary MCAP) and samples the resident set
+size of the process and its MCAP recorder process (/proc/<pid>/statm) every 10 simulated
+seconds from a step hook.  Reports
 the RSS after start-up and at the end, and the growth rate over the second half of the run
 (least squares, MB per simulated hour) with its extrapolation to 4.5 h.  A leak of one
 small object per 1 ms step (~50 bytes) would show as ~0.8 GB per simulated hour.
@@ -17,6 +18,7 @@ shortened form of the same measurement in CI with a coarse bound.
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import os
 import tempfile
 import time
@@ -29,9 +31,13 @@ PAGE = os.sysconf("SC_PAGE_SIZE")
 
 
 def rss_mb() -> float:
-    """Resident set size of this process [MB]."""
-    with open("/proc/self/statm") as f:
-        return int(f.read().split()[1]) * PAGE / 1e6
+    """Resident set size of this process and its child processes (the MCAP recorder,
+    cosim/recorder_process.py) [MB]; pages the fork still shares count twice."""
+    total = 0
+    for pid in ["self", *(str(p.pid) for p in multiprocessing.active_children())]:
+        with open(f"/proc/{pid}/statm") as f:
+            total += int(f.read().split()[1])
+    return total * PAGE / 1e6
 
 
 def sample_run(scenario_path: Path, seconds: float, every_s: float = 10.0):

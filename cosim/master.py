@@ -46,6 +46,7 @@ import bisect
 import importlib.metadata
 import json
 import math
+import operator
 import platform
 import signal
 import sys
@@ -94,6 +95,7 @@ from cosim.ls_bus_controller import (
 )
 from cosim.progress import RunProgress
 from cosim.recorder import McapRecorder, SignalGroup
+from cosim.recorder_process import open_recorder
 from cosim.scenario import CanBusSpec, Scenario
 from electrical.system import ElectricalParams, ElectricalSystem
 
@@ -341,6 +343,7 @@ class Master:
             link.wire(self._m_q, self._m_qd, self._e_tau, self._e_tw)
 
         self.groups, self._group_sources = self._signal_groups()
+        self._group_runs = [_gather_runs(src) for src in self._group_sources]
         self.cycle_metrics = self._cycle_metrics()
         try:  # bad check signals fail at build time, before anything runs
             self._check_src = self._check_sources()
@@ -552,7 +555,7 @@ class Master:
             self.ctrl.u[self._ci_mode] = self.mode
         for comp in (self.mech, self.elec, self.ctrl):
             comp.initialize(0.0)
-        rec = McapRecorder(
+        rec = open_recorder(  # in a child process where possible (cosim/recorder_process.py)
             self.result_path, self.groups, self._metadata(), sc.recording.chunk_size_bytes
         )
         if self.can_log_path is not None:
@@ -1036,8 +1039,15 @@ class Master:
             p[2] = link.late_commands
             p[3] = sum(self.drives[i].timeouts for i in link.drives)
             p[4] = link.bus.deadline_misses
-        for gi, src in enumerate(self._group_sources):
-            rec.write(gi, t_ns, [obj.y[i] for obj, i in src])
+        for gi, runs in enumerate(self._group_runs):
+            if len(runs) == 1:
+                obj, get = runs[0]
+                rec.write(gi, t_ns, get(obj.y))
+            else:
+                values = []
+                for obj, get in runs:
+                    values += get(obj.y)
+                rec.write(gi, t_ns, values)
 
     def _electrical_events(self, rec: McapRecorder, offset_s: float) -> None:
         for t_fast, kind, details in self.elec.events:
@@ -1087,6 +1097,32 @@ class Master:
             round(t * 1e9),
             {"t_s": t, "kind": ev.action, "value": ev.value, **extra},
         )
+
+
+def _gather_runs(src: list[tuple[object, int]]) -> list[tuple[object, object]]:
+    """A group's (component, index) sources as runs of one component's outputs, each read
+    by one C-level call: a slice for consecutive indices of a list (a new list: the
+    recorder may keep it), else an itemgetter (a tuple)."""
+    runs: list[tuple[object, list[int]]] = []
+    for obj, i in src:
+        if runs and runs[-1][0] is obj:
+            runs[-1][1].append(i)
+        else:
+            runs.append((obj, [i]))
+    out = []
+    for obj, idx in runs:
+        if isinstance(obj.y, list) and idx == list(range(idx[0], idx[-1] + 1)):
+            get = operator.itemgetter(slice(idx[0], idx[-1] + 1))
+        elif len(idx) > 1:
+            get = operator.itemgetter(*idx)
+        else:
+            get = (
+                operator.itemgetter(slice(idx[0], idx[0] + 1))
+                if isinstance(obj.y, list)
+                else (lambda y, i=idx[0]: (y[i],))
+            )
+        out.append((obj, get))
+    return out
 
 
 def _bus_layout(sc: Scenario, n: int) -> tuple[CanBusSpec, ...]:

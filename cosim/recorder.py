@@ -78,6 +78,24 @@ def build_message_classes(groups: list[SignalGroup]) -> list[type]:
     ]
 
 
+def frame_rows(frames) -> list[tuple]:
+    """The recorded fields of python-can Messages, as plain values (taken now: the bus
+    reuses nothing, but a row must not change after the call)."""
+    return [
+        (
+            m.timestamp,
+            m.arbitration_id,
+            m.is_remote_frame,
+            m.is_extended_id,
+            m.is_error_frame,
+            m.dlc,
+            bytes(m.data),
+            str(m.channel or ""),
+        )
+        for m in frames
+    ]
+
+
 class McapRecorder:
     """Writes signal groups, JSON topics and metadata into one MCAP file."""
 
@@ -133,21 +151,25 @@ class McapRecorder:
     def write_can(self, frames, offset_s: float) -> None:
         """Record delivered CAN frames (python-can Messages, timestamp = delivery time on
         the bus clock; ``offset_s`` moves it to the global clock) on the /can topic."""
+        self.write_frame_rows(frame_rows(frames), offset_s)
+
+    def write_frame_rows(self, rows, offset_s: float) -> None:
+        """``write_can`` for frames already taken apart by :func:`frame_rows`."""
         if self._frame_channel is None:
             sid = register_schema(self._writer, self._frame_cls)
             self._frame_channel = self._writer.register_channel("/can", "protobuf", sid)
-        for m in frames:
-            t = m.timestamp + offset_s
+        for ts, aid, rtr, ext, err, dlc, data, channel in rows:
+            t = ts + offset_s
             t_ns = round(t * 1e9)
             msg = self._frame_cls(
                 t_s=t,
-                id=m.arbitration_id,
-                is_rtr=m.is_remote_frame,
-                is_extended=m.is_extended_id,
-                is_error=m.is_error_frame,
-                dlc=m.dlc,
-                data=bytes(m.data),
-                channel=str(m.channel or ""),
+                id=aid,
+                is_rtr=rtr,
+                is_extended=ext,
+                is_error=err,
+                dlc=dlc,
+                data=data,
+                channel=channel,
             )
             self._writer.add_message(
                 self._frame_channel, t_ns, msg.SerializeToString(), t_ns, self._frame_seq
@@ -157,11 +179,15 @@ class McapRecorder:
 
     def write_json(self, topic: str, t_ns: int, data: dict) -> None:
         """Record a low-rate JSON message (events, check verdicts, summary)."""
+        self.write_json_bytes(topic, t_ns, json.dumps(data).encode())
+
+    def write_json_bytes(self, topic: str, t_ns: int, payload: bytes) -> None:
+        """``write_json`` for a message already serialised."""
         ch = self._json_channels.get(topic)
         if ch is None:
             ch = self._writer.register_channel(topic, "json", self._json_schema)
             self._json_channels[topic] = ch
-        self._writer.add_message(ch, t_ns, json.dumps(data).encode(), t_ns)
+        self._writer.add_message(ch, t_ns, payload, t_ns)
         self.messages_written += 1
 
     def add_metadata(self, name: str, data: dict[str, str]) -> None:

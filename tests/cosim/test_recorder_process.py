@@ -1,0 +1,123 @@
+"""The recorder in a child process: the same file as in-process, nothing lost on failure."""
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import can
+import pytest
+
+from cosim import recorder_process
+from cosim.recorder import McapRecorder, SignalGroup
+from cosim.recorder_process import BATCH_OPS, RecorderProcess, RecordingError, open_recorder
+from cosim.results import read_run
+from cosim.scenario import PROJECT_ROOT
+
+GROUPS = [
+    SignalGroup("joints", ("q_l", "q_r"), ("rad", "rad")),
+    SignalGroup("battery", ("soc", "v"), ("1", "V"), frozenset({"soc"})),
+]
+
+
+def _fill(rec, n=1000):
+    rec.add_metadata("late", {"x": 1})
+    for k in range(n):
+        rec.write(0, k * 1_000_000, [0.1 * k, -0.0 if k % 7 == 0 else 1e-3 * k])
+        rec.write(1, k * 1_000_000, (1.0 - 1e-7 * k, 24.0))
+        if k % 100 == 3:
+            rec.write_json("/events", k * 1_000_000, {"kind": "x", "k": k})
+            frames = [can.Message(arbitration_id=0x80 + k % 5, data=[k % 256, 1], channel="a")]
+            frames[0].timestamp = k * 1e-3
+            rec.write_can(frames, 0.5)
+    rec.close()
+
+
+def test_same_bytes_as_the_in_process_recorder(tmp_path):
+    a, b = tmp_path / "a.mcap", tmp_path / "b.mcap"
+    meta = {"scenario": {"name": "x", "text": "a: 1"}}
+    _fill(McapRecorder(a, GROUPS, meta, chunk_size_bytes=4096))
+    proc = RecorderProcess(b, GROUPS, meta, chunk_size_bytes=4096)
+    _fill(proc)
+    assert proc.messages_written == 2000 + 2 * 10  # samples, JSON and CAN messages
+    assert a.read_bytes() == b.read_bytes()
+    assert read_run(b).complete
+
+
+def test_open_recorder_chooses_the_child_process_unless_told(tmp_path, monkeypatch):
+    rec = open_recorder(tmp_path / "p.mcap", GROUPS, {})
+    assert isinstance(rec, RecorderProcess)
+    rec.close()
+    monkeypatch.setenv("EXOCOSIM_INLINE_RECORDER", "1")
+    rec = open_recorder(tmp_path / "i.mcap", GROUPS, {})
+    assert isinstance(rec, McapRecorder)
+    rec.close()
+
+
+def test_unwritable_path_fails_at_open_with_the_path(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    with pytest.raises(RecordingError, match=r"recording to .*file/r\.mcap: .*Error"):
+        RecorderProcess(blocker / "r.mcap", GROUPS, {})
+
+
+def test_a_failing_child_stops_the_writer_with_its_message(tmp_path, monkeypatch):
+    rec = RecorderProcess(tmp_path / "e.mcap", GROUPS, {})
+    rec.write(5, 0, [1.0, 2.0])  # no group 5: the child's recorder raises IndexError
+    with pytest.raises(RecordingError, match="IndexError"):
+        for k in range(10 * BATCH_OPS):
+            rec.write(0, k, [1.0, 2.0])
+            time.sleep(0) if k % BATCH_OPS else time.sleep(0.05)
+    with pytest.raises(RecordingError):
+        rec.close()
+    assert read_run(tmp_path / "e.mcap").complete  # the child still closed its file
+
+
+def test_killed_master_leaves_a_complete_file(tmp_path):
+    """SIGKILL of the process that records: the child finishes the file with every batch
+    it received (the in-process recorder loses the open chunk and the summary section)."""
+    out = tmp_path / "k.mcap"
+    code = textwrap.dedent(
+        f"""
+        import os, signal
+        from pathlib import Path
+        from cosim.recorder import SignalGroup
+        from cosim.recorder_process import BATCH_OPS, RecorderProcess
+        rec = RecorderProcess(Path({str(out)!r}), [SignalGroup("joints", ("q",), ("rad",))], {{}})
+        for k in range(3 * BATCH_OPS + 7):
+            rec.write(0, k * 1000, [float(k)])
+        os.kill(os.getpid(), signal.SIGKILL)
+        """
+    )
+    env = {**os.environ, "PYTHONPATH": str(PROJECT_ROOT)}
+    p = subprocess.run([sys.executable, "-c", code], env=env, timeout=60)
+    assert p.returncode == -signal.SIGKILL
+    for _ in range(100):  # the orphaned child finishes on its own
+        run = read_run(out)
+        if run.complete:
+            break
+        time.sleep(0.05)
+    assert run.complete
+    q = run.topics["joints"].column("q")
+    assert list(q) == [float(k) for k in range(3 * BATCH_OPS)]  # the batches sent
+
+
+def test_master_run_records_through_the_child_process(tmp_path, mock_rig, monkeypatch):
+    from cosim.master import Master
+    from tests.cosim.test_master import scenario
+
+    made = []
+    real = recorder_process.RecorderProcess
+
+    def spy(*a, **kw):
+        made.append(real(*a, **kw))
+        return made[-1]
+
+    monkeypatch.setattr(recorder_process, "RecorderProcess", spy)
+    res = Master(scenario(), tmp_path / "m.mcap", mechanics=mock_rig()).run(progress=False)
+    assert made and made[0]._closed and not made[0]._proc.is_alive()
+    run = read_run(res.path)
+    assert run.complete and run.last_json("/summary")["status"] == "completed"
+    assert run.message_count["/joints"] == 101  # 100 Hz over 1 s, plus t = 0
