@@ -490,10 +490,11 @@ class _Pattern:
         "max_latency",
         "per_id",
         "misses",
+        "counted_misses",
         "unfolded",
     )
 
-    def __init__(self, order, ends, bits, busy, latencies, ids, deadlines):
+    def __init__(self, order, ends, bits, busy, latencies, ids, deadlines, counted):
         self.order: tuple[int, ...] = order  # batch index of each delivered frame, in order
         self.identity = order == tuple(range(len(order)))  # delivered in send order
         self.frames = len(order)
@@ -517,6 +518,7 @@ class _Pattern:
                 s[4] += miss
         self.per_id = tuple((aid, *s) for aid, s in per.items())
         self.misses = sum(s[4] for s in per.values())
+        self.counted_misses = sum(s[4] for aid, s in per.items() if aid in counted)
         self.unfolded = 0  # hits not yet added to the per-id statistics
 
 
@@ -558,7 +560,10 @@ class CanBus:
     ``deadlines_ns``: per arbitration id, the largest ready -> delivery time [ns] a frame of
     that id may take; later deliveries count as deadline misses (`deadline_misses`, per id
     in `message_stats` and `deadline_misses_by_id`, per window in `take_stats`).  A frame
-    that is never delivered (starved) is not counted: it shows as `pending`.
+    that is never delivered (starved) is not counted: it shows as `pending`.  The misses of
+    the ids in ``counted_ids`` are also summed in `counted_misses` as they happen (e.g. a
+    node's commands: read every recording period, where `deadline_misses_by_id` would fold
+    the fast mode's statistics each time).
 
     With the default timing the bit counts (both modes) and the fast mode's ``send`` run in
     C when the helper extension builds (cosim/native.py; equal numbers, tested), else in the
@@ -577,6 +582,7 @@ class CanBus:
         fidelity: str = "exact",
         pattern_cache_size: int = 4096,
         deadlines_ns: Mapping[int, int] | None = None,
+        counted_ids: frozenset[int] = frozenset(),
     ):
         if bitrate_bps <= 0:
             raise ValueError(f"bitrate must be positive, got {bitrate_bps}")
@@ -625,6 +631,8 @@ class CanBus:
         self._deadlines: dict[int, int] = dict(deadlines_ns or {})
         self.deadline_misses = 0
         self._misses_by_id: dict[int, int] = {}
+        self._counted: frozenset[int] = frozenset(counted_ids)
+        self.counted_misses = 0  # deadline misses of the counted ids
         # window statistics (since the last take_stats)
         self._win_start_ns = start_ns
         self._win_busy0_ns = 0
@@ -826,6 +834,8 @@ class CanBus:
                 if deadlines and latency > deadlines.get(aid, latency):
                     self.deadline_misses += 1
                     self._misses_by_id[aid] = self._misses_by_id.get(aid, 0) + 1
+                    if aid in self._counted:
+                        self.counted_misses += 1
                 if self.tec:
                     self._success(msg)
                 tx = None
@@ -912,6 +922,7 @@ class CanBus:
             self._win_max_latency_ns = p.max_latency
         if p.misses:
             self.deadline_misses += p.misses
+            self.counted_misses += p.counted_misses
         if not p.unfolded:
             self._dirty.append(p)
         p.unfolded += 1  # a cache hit
@@ -956,6 +967,7 @@ class CanBus:
             latencies,
             [m.arbitration_id for m in out],
             self._deadlines,
+            self._counted,
         )
         return out
 

@@ -114,8 +114,11 @@ class NativeLink(BusLink):
     @property
     def late_commands(self) -> int:
         """Commands delivered after their step boundary: the deadline misses of the command
-        ids (their latency, however many steps late; the bus counts them)."""
-        misses = self.bus.deadline_misses_by_id
+        ids (their latency, however many steps late; the bus counts them: its counted ids)."""
+        bus = self.bus
+        if bus._counted == self.cmd_ids:
+            return bus.counted_misses
+        misses = bus.deadline_misses_by_id
         return sum(misses.get(c, 0) for c in self.cmd_ids)
 
     def advance(self, t_ns: int, count_late: bool) -> list:

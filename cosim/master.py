@@ -771,6 +771,10 @@ class Master:
             if rules:
                 faults = FaultInjector(tuple(_fault_rule(f) for _, f in rules), sc.seed + bi)
             drives = tuple(d - 1 for d in spec.drives)
+            native_cmds = frozenset(
+                () if canopen else
+                (db.get_message_by_name(f"DriveCommand_{i + 1}").frame_id for i in drives)
+            )  # fmt: skip
             bus = CanBus(
                 bitrate_bps=spec.bitrate_bps or cs.bitrate_bps,
                 name=spec.name,
@@ -779,6 +783,7 @@ class Master:
                 data_bitrate_bps=spec.data_bitrate_bps,
                 fidelity=cs.fidelity,
                 deadlines_ns=None if canopen else self._native_deadlines(drives),
+                counted_ids=native_cmds,  # their misses are the late commands
             )
             fd = spec.data_bitrate_bps is not None
             rule_index = tuple(gi for gi, _ in rules)
@@ -801,10 +806,7 @@ class Master:
                 base = (spec.name, bus, faults, rule_index, drives, cmd_ids, fd)
                 links.append(Cia402Link(*base, master=master, drive_nodes=self.drives))
             else:
-                cmd_ids = frozenset(
-                    db.get_message_by_name(f"DriveCommand_{i + 1}").frame_id for i in drives
-                )
-                base = (spec.name, bus, faults, rule_index, drives, cmd_ids, fd)
+                base = (spec.name, bus, faults, rule_index, drives, native_cmds, fd)
                 extra = (self.ctrl,) if self.ls_bus else ()  # it hears every frame of its bus
                 links.append(
                     NativeLink(
