@@ -63,6 +63,8 @@ class ArmParams:
     df_pitch: float = 200.0  # N s/rad
     push_max_fraction: float = 0.4
     lateral_m: float = 0.0  # handle offset across the crutch axis (0: on the axis)
+    ideal_kp: float = 0.0  # diagnostic: ideal external trunk-pitch PD (input trunk_torque)
+    ideal_kd: float = 0.0
     friction_use: float = 0.3  # extra shoulder torque <= this * F_tip * L (tip friction)  # half-cycle phase u of the two swings
     start_delay_s: float = 0.0  # walking starts after this standing time
     walk: bool = True
@@ -91,6 +93,7 @@ class Walker:
         self.done_u = [-1, -1]
         self.f_push = [0.0, 0.0]
         self.land_count = [0, 0]
+        self.ideal_peak = 0.0
         self.a_land = [g["crutch"][0]["angle"], g["crutch"][1]["angle"]]  # half-cycle index of the last swing of each crutch
         self.g0 = g
 
@@ -187,6 +190,10 @@ class Walker:
                 self.hold[j] = [m.u[6 + 2 * j], m.u[7 + 2 * j]]
             else:
                 m.u[6 + 2 * j], m.u[7 + 2 * j] = self.hold[j]
+        if a.ideal_kp or a.ideal_kd:
+            m.u[10] = (a.ideal_kp * (self.pitch_des - g["pitch"])
+                       - a.ideal_kd * g["pitch_rate"])
+            self.ideal_peak = max(self.ideal_peak, abs(m.u[10]))
         return tau_trunk
 
 
@@ -198,7 +205,8 @@ def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=No
     per = odom.step_period_s
     stats = {"peak_crutch_N": 0.0, "peak_tau": [0.0] * 4, "peak_pow": [0.0] * 4,
              "com_min": 9.0, "slsp_samples": 0, "slsp_in_area": 0, "slsp_behind": 0,
-             "slsp_ahead": 0, "fell_at": None, "steps": [], "peak_tau_trunk": 0.0}
+             "slsp_ahead": 0, "fell_at": None, "steps": [], "front_x": [], "ideal_abs": [0.0, 0.0],
+             "ideal_n": [0, 0], "peak_tau_trunk": 0.0}
     last_half = -1
     out = None
     walk_t0 = arm.start_delay_s
@@ -230,6 +238,9 @@ def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=No
             stats["peak_tau"][i] = max(stats["peak_tau"][i], abs(tau[i]))
             stats["peak_pow"][i] = max(stats["peak_pow"][i], abs(tau[i] * qd[i]))
         stats["com_min"] = min(stats["com_min"], g["com_y"])
+        ph = 0 if support == DLSP else 1
+        stats["ideal_abs"][ph] += abs(m.u[10])
+        stats["ideal_n"][ph] += 1
         if mode == MODE_WALK and support != DLSP and tw >= odom.ramp_s:
             L = crutch_x - foot_x[stance]
             f = (cop_x - foot_x[stance]) / L if abs(L) > 0.01 else float("nan")
@@ -255,6 +266,7 @@ def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=No
                 prev_swing = (odom.first_swing + last_half) % 2
                 sl = foot_x[prev_swing] - foot_x[1 - prev_swing]
                 stats["steps"].append(round(sl, 4))
+                stats["front_x"].append(round(max(foot_x), 4))
                 if verbose:
                     print(f"t={t:6.2f} step {last_half + 1}: leg {'LR'[prev_swing]} "
                           f"step length {sl:+.3f} m, feet {foot_x[0]:+.3f} {foot_x[1]:+.3f},"
@@ -279,7 +291,9 @@ def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=No
                  peak_pow=[round(v, 1) for v in stats["peak_pow"]],
                  peak_crutch_N=round(stats["peak_crutch_N"], 1),
                  com_min=round(stats["com_min"], 4), peak_tau_trunk=round(stats["peak_tau_trunk"], 1),
-                 weight_N=round(w.weight, 1))
+                 weight_N=round(w.weight, 1),
+                 mean_abs_ideal_dlsp_slsp_Nm=[round(a / max(1, n), 1) for a, n in
+                                              zip(stats["ideal_abs"], stats["ideal_n"], strict=True)], peak_ideal_trunk_Nm=round(w.ideal_peak, 1))
     m.terminate()
     return stats
 
@@ -306,13 +320,15 @@ def main():
     ap.add_argument("--dlsp-area", type=float, nargs=2, default=None,
                     help="ODOM DLSP COP area (fractions of rear -> front foot)")
     ap.add_argument("--phi-max", type=float, default=OdomParams.phi_max_rad)
+    ap.add_argument("--ideal", type=float, nargs=2, default=(0.0, 0.0),
+                    help="diagnostic ideal trunk-pitch PD kp kd (external torque)")
     ap.add_argument("--tau-max", type=float, default=OdomParams.tau_max_hip)
     ap.add_argument("--trace", default=None, help="write a 50 Hz trace (json) here")
     a = ap.parse_args()
     arm = ArmParams(kp_pitch=a.kp, kd_pitch=a.kd, axial=a.axial, push_fraction=a.push,
                     tip_ahead_m=a.ahead, walk=not a.stand,
                     shoulder=a.shoulder, kf_pitch=a.kf, df_pitch=a.df,
-                    friction_use=a.friction_use,
+                    friction_use=a.friction_use, ideal_kp=a.ideal[0], ideal_kd=a.ideal[1],
                     pitch_des_rad=None if a.pitch_des is None else math.radians(a.pitch_des))
     odom = replace(OdomParams(), odom_enable=a.odom, kp_hip=a.kp_hip, kd_hip=a.kd_hip,
                    kp_knee=a.kp_knee, kd_knee=a.kd_knee, tau_max_hip=a.tau_max,

@@ -159,7 +159,12 @@ class CuhkExoParams:
             raise ConfigError(f"{file}: invalid parameter values: {err}") from err
 
 
-_INPUTS = (Port("tau", 4, "N*m"), Port("crutch_angle", 2, "rad"), Port("hand_offset", 4, "m"))
+_INPUTS = (
+    Port("tau", 4, "N*m"),
+    Port("crutch_angle", 2, "rad"),
+    Port("hand_offset", 4, "m"),
+    Port("trunk_torque", 1, "N*m"),  # diagnostic: external torque on the trunk (default 0)
+)
 _OUTPUTS = (
     Port("q", 6, "rad"),
     Port("qd", 6, "rad/s"),
@@ -210,7 +215,7 @@ class CuhkExo:
         self._crutch_abs = math.atan2(tip - sx, sy)  # crutch angle from the vertical
         # set point of the arm: crutch relative to the trunk (trunk pitch -lam)
         self.standing_crutch_angle_rad = self._crutch_abs + lam
-        self.u = [0.0] * 4 + [self.standing_crutch_angle_rad] * 2 + [0.0] * 4
+        self.u = [0.0] * 4 + [self.standing_crutch_angle_rad] * 2 + [0.0] * 4 + [0.0]
         self.y = [0.0] * sum(p.size for p in _OUTPUTS)
         self._mbs = None
         self._solver = None
@@ -292,6 +297,10 @@ class CuhkExo:
             + ex.trunk_kg * (0.3**2 / 12.0 + (ex.trunk_com_above_hip_m - c_tr) ** 2)
         )
         o_tr, r_tr = body(m_tr, i_tr, 0.0, self._y_hip + c_tr)
+        # diagnostic input trunk_torque: an external (ground-referenced) torque on the trunk,
+        # e.g. to measure what pitch support the gait needs; 0 = not there
+        self._trunk_load = mbs.AddLoad(LoadCoordinate(markerNumber=r_tr, load=0.0))
+        self._trunk_set = 0.0
         self._trunk_com = c_tr
         hip_local = (0.0, -c_tr)
         shoulder_local = (0.0, wb.hat.length_m - c_tr)
@@ -431,10 +440,13 @@ class CuhkExo:
         if self._solver is None:
             raise StepError(f"{self.name}: step() before initialize()", t, self.name)
         u = self.u
-        for i in range(10):
+        for i in range(11):
             if not math.isfinite(u[i]):
                 raise StepError(f"{self.name}: input {i} is {u[i]}", t, self.name)
         self._apply_torques(u[:4])
+        if u[10] != self._trunk_set:
+            self._trunk_set = u[10]
+            self._mbs.SetLoadParameter(self._trunk_load, "load", u[10])
         for j, c in enumerate(self._crutches):
             dx, dy = u[6 + 2 * j], u[7 + 2 * j]
             if dx != self._hand_set[2 * j] or dy != self._hand_set[2 * j + 1]:
