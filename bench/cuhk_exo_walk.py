@@ -6,29 +6,42 @@ plain Python loop at 1 kHz by
 * the odom Python reference (controller/odom.py): the published crutch-gait joint
   trajectories (SLSP / DLSP, 6 s per step), the online COP-based hip modification and the
   joint PD, its torques straight into the model's ``tau`` input (ideal actuators);
-* a *patient arm* model (this file, ``ArmParams``): what the paraplegic wearer does with the
-  arms, which the paper does not model.  Per crutch a state machine:
+* a *patient arm* model (``ArmParams``): what the paraplegic wearer does with the arms,
+  which the paper does not model.  Per crutch a state machine:
 
-  - PLANTED: the arm acts like a stance leg's hip: a shoulder torque between trunk and crutch
-    on the ABSOLUTE trunk-pitch error, tau_trunk = kp (pitch_des - pitch) - kd pitch_rate
-    (pitch_des = the standing lean; split over the planted crutches), and the hand is held
-    where it was when the tip landed (``axial = "hold"``), or pushes along the crutch with a
-    force (``axial = "force"``: the hand spring's set point follows the handle plus F/k, a
-    force source along the crutch axis, stiff across it);
-  - SWING (in the DLSP window, one crutch after the other): the tip follows a prescribed path
-    (lift ``lift_m``, carry, put down ``press_m`` below the ground) from where it was at
-    lift-off to ``front ankle + tip_ahead_m``, the target chosen ONCE at lift-off.
+  - PLANTED: the shoulder holds the crutch at its landing angle relative to the DESIRED trunk
+    pitch (``shoulder = "spring"``, the model's shoulder spring) or as a pin (``"pin"``),
+    plus an optional extra shoulder torque on the ABSOLUTE trunk-pitch error (kp_pitch,
+    kd_pitch), limited to friction_use * F_tip * L (what the tip friction can hold).  Along
+    the crutch the hand is held where it landed (``axial = "hold"``, a fixed arm length) or
+    pushes with F = push_fraction W + kf (pitch_des - pitch) - df pitch_rate (``"force"``:
+    a force source along the crutch, stiff across it; less push when the trunk pitches back,
+    as a quadruped's front leg);
+  - SWING (in the DLSP windows, one crutch after the other): the tip follows a prescribed
+    path (lift ``lift_m``, carry, put down) from where it was at lift-off to
+    ``front ankle + tip_ahead_m``, the target chosen ONCE at lift-off; LANDING: lowered
+    until the tip carries ``land_force_N`` for 20 ms.
 
-  The torque and force laws use the model's existing inputs: the shoulder spring (input
-  ``crutch_angle``, stiffness k_s) gives torque T = k_s (set - rel), so set = rel + T / k_s
-  realises an explicit torque; the hand spring likewise (set = current + F / k_h).
+  The laws use the model's existing inputs: the shoulder spring (input ``crutch_angle``,
+  stiffness k_s) gives T = k_s (set - rel), so set = rel + T / k_s is an explicit torque;
+  the hand spring likewise (set = current + F / k_h along the crutch).
 
-Usage::
+Controller-side and diagnostic options (exploration only, off by default): stiffer joint
+PD (--kp-hip ...), ODOM DLSP area / sign (--dlsp-area, --flip-dlsp), a trunk lean by the
+hips (--lean, --hip-offset, --hip-pitch [--hip-pitch-blend], --dlsp-pitch), a smaller
+friction zone (--friction-zone), and an IDEAL external trunk-pitch PD (--ideal kp kd, the
+model's diagnostic input ``trunk_torque``): not physical, it measures what pitch moment the
+gait needs.  Results: docs/decisions.md, "CUHK-EXO walking trials with a patient-arm model".
 
-    PYTHONPATH=. .venv/bin/python bench/cuhk_exo_walk.py --seconds 70 [--odom 0] [--kp 1500]
+Usage (one simulation at a time)::
 
-Prints a per-step table and the summary (steps walked, step lengths, peak crutch force,
-peak joint torque / power, COP in the desired SLSP area, min COM height, wall time).
+    PYTHONPATH=. .venv/bin/python bench/cuhk_exo_walk.py --seconds 66 \
+        --axial force --shoulder pin --kf 2000 --df 200 [--ideal 1500 150] [--trace t.json]
+
+Prints one line per step and a JSON summary (steps, step lengths = front - rear ankle at the
+end of each single step, front_x = the front ankle then, peak crutch force, peak joint torque
+and |power|, COP in the desired SLSP area 30-42 % after the 3 s ramp, min COM height, wall
+time per simulated second, for --ideal its peak / mean moment).
 """
 
 from __future__ import annotations
@@ -45,6 +58,18 @@ from mechanics.cuhk_exo import CuhkExo, CuhkExoParams
 H = 1e-3
 
 
+class OdomFlippedDlsp(Odom):
+    """odom with the DLSP hip modification's sign reversed (exploration): the published law
+    assumes the crutches hold the trunk upright, so extending both hips tilts the legs and
+    moves the COG forward; in this model both feet + stiff hip PDs lock trunk and legs into
+    one body, and it is hip FLEXION (trunk forward) that moves the COG forward in DLSP."""
+
+    def _update(self, g, q, foot_x, crutch_x, cop_x):
+        super()._update(g, q, foot_x, crutch_x, cop_x)
+        if g.support == DLSP:
+            self.phi_target = [-x for x in self.phi_target]
+
+
 @dataclass(frozen=True)
 class ArmParams:
     kp_pitch: float = 0.0  # N m/rad, extra, total over the planted crutches (estimate)
@@ -55,7 +80,7 @@ class ArmParams:
     tip_ahead_m: float = 0.35  # new tip = front ankle + this (chosen at lift-off)
     lift_m: float = 0.06
     press_m: float = 0.005  # the path ends this far below the ground
-    windows: tuple = ((0.27, 0.37), (0.38, 0.48))
+    windows: tuple = ((0.27, 0.37), (0.38, 0.48))  # half-cycle phase u of the two swings
     land_speed_mps: float = 0.05  # after the path: lower until the tip carries land_force_N
     land_force_N: float = 30.0
     shoulder: str = "spring"  # planted: "spring" (held angle vs desired pitch) | "pin"
@@ -63,20 +88,42 @@ class ArmParams:
     df_pitch: float = 200.0  # N s/rad
     push_max_fraction: float = 0.4
     lateral_m: float = 0.0  # handle offset across the crutch axis (0: on the axis)
+    hip_pitch_kp: float = 0.0  # controller-side option: hip torque on the trunk pitch error
+    hip_pitch_kd: float = 0.0  # (N m/rad, N m s/rad, total over the legs on the ground)
+    hip_pitch_phases: str = "dlsp"
+    hip_pitch_blend: bool = False  # replace (load-weighted) instead of adding
+    hip_offset_rad: float = 0.0  # controller-side option: hip references + this (flexion)
+    push_for_torque: bool = False  # axial = force: F >= |T| / (friction_use L)
+    flip_dlsp: bool = False  # controller-side option: OdomFlippedDlsp
+    lean_k: float = 0.0  # controller-side option: DLSP trunk lean on the COG (rad/m)
+    lean_ahead_m: float = 0.03
+    lean_max_rad: float = 0.35
+    lean_tau_s: float = 0.3
+    lean_u0: float = 0.25  # the lean starts at this half-cycle phase (both crutches down)
+    lean_couple: float = 1.0  # the arm's desired pitch follows the lean (1 = fully)
+    dlsp_pitch_rad: float | None = None  # desired trunk pitch in DLSP (arms and hip law)
+    dlsp_ramp: float = 0.1  # of the half-cycle phase u
+    dlsp_release: float = 0.125  # ... and released over the next SLSP's first u
+    friction_zone_mps: float = 0.0  # 0: the yaml's (0.02 m/s); smaller = less creep
     ideal_kp: float = 0.0  # diagnostic: ideal external trunk-pitch PD (input trunk_torque)
     ideal_kd: float = 0.0
-    friction_use: float = 0.3  # extra shoulder torque <= this * F_tip * L (tip friction)  # half-cycle phase u of the two swings
+    hand_damping_force: float = 200.0  # axial = force, planted: hand damper (N s/m)
+    friction_use: float = 0.3  # extra shoulder torque <= this * F_tip * L (tip friction)
     start_delay_s: float = 0.0  # walking starts after this standing time
     walk: bool = True
 
 
 class Walker:
     def __init__(self, arm: ArmParams, odom: OdomParams, wearer_kg=66.0, height_m=1.70):
-        self.m = m = CuhkExo(CuhkExoParams.from_yaml(wearer_mass_kg=wearer_kg,
-                                                     wearer_height_m=height_m))
+        params = CuhkExoParams.from_yaml(wearer_mass_kg=wearer_kg, wearer_height_m=height_m)
+        if arm.friction_zone_mps:
+            params = replace(
+                params, contact=replace(params.contact, friction_zone_mps=arm.friction_zone_mps)
+            )
+        self.m = m = CuhkExo(params)
         m.initialize(0.0)
         self.arm = arm
-        self.ctl = Odom(odom)
+        self.ctl = OdomFlippedDlsp(odom) if arm.flip_dlsp else Odom(odom)
         self.odom_p = odom
         cr = m.params.crutches
         self.k_sh = cr.shoulder_stiffness_Nm_per_rad
@@ -86,15 +133,21 @@ class Walker:
         self.sh_local = (0.0, m._wb.hat.length_m - m._trunk_com)
         self.pitch_des = arm.pitch_des_rad if arm.pitch_des_rad is not None else m.y[26]
         self.weight = m.total_mass_kg * 9.81
+        self.pitch_des0 = m.y[26]  # the desired pitch ramps from the standing lean (3 s)
+        self.pd_now = self.pitch_des0
         self.state = ["planted", "planted"]
         self.swing = [None, None]
         g = self.geometry()
         self.hold = [list(m.u[6:8]), list(m.u[8:10])]
-        self.done_u = [-1, -1]
+        self.done_u = [-1, -1]  # half-cycle index of the last swing of each crutch
         self.f_push = [0.0, 0.0]
         self.land_count = [0, 0]
+        self.extra_raw = [0.0, 0.0]
+        self.lean_phi = 0.0
         self.ideal_peak = 0.0
-        self.a_land = [g["crutch"][0]["angle"], g["crutch"][1]["angle"]]  # half-cycle index of the last swing of each crutch
+        self.d_hand = cr.hand_damping_Ns_per_m
+        self.d_set = [self.d_hand, self.d_hand]
+        self.a_land = [g["crutch"][0]["angle"], g["crutch"][1]["angle"]]
         self.g0 = g
 
     # -- geometry from the Exudyn state -------------------------------------------------
@@ -129,15 +182,40 @@ class Walker:
         fn = m.y[18:20]
         for j in range(2):  # lift-off decisions (DLSP windows), target chosen once here
             w0, w1 = a.windows[j]
-            if (a.walk and self.state[j] == "planted" and w0 <= half_u < w1
-                    and self.done_u[j] != half_index):
+            if (
+                a.walk
+                and self.state[j] == "planted"
+                and w0 <= half_u < w1
+                and self.done_u[j] != half_index
+            ):
                 tip = g["crutch"][j]["tip"]
                 self.state[j] = "swing"
                 self.done_u[j] = half_index
                 dur = (w1 - w0) * 2.0 * self.odom_p.step_period_s
                 self.swing[j] = (t, dur, tip, (front_ankle_x + a.tip_ahead_m, -a.press_m))
         planted = [j for j in range(2) if self.state[j] == "planted"]
-        tau_trunk = a.kp_pitch * (self.pitch_des - g["pitch"]) - a.kd_pitch * g["pitch_rate"]
+        for j in range(2):  # the force law needs a soft hand damper while planted
+            d = (
+                a.hand_damping_force
+                if a.axial == "force" and self.state[j] == "planted"
+                else self.d_hand
+            )
+            if d != self.d_set[j]:
+                self.d_set[j] = d
+                m._mbs.SetObjectParameter(m._crutches[j]["hand"], "damping", [d, d, 0.0])
+        pd = self.pitch_des0 + (self.pitch_des - self.pitch_des0) * min(1.0, t / 3.0)
+        pd -= a.lean_couple * self.lean_phi  # the wearer leans with the hips' lean
+        if a.dlsp_pitch_rad is not None and a.walk and half_index >= 0:
+            # lean further forward in DLSP (ramp in over dlsp_ramp of u), back in SLSP
+            if half_u >= 0.25:
+                sch = min(1.0, (half_u - 0.25) / a.dlsp_ramp)
+            elif half_index >= 1:
+                sch = max(0.0, 1.0 - half_u / a.dlsp_release)
+            else:
+                sch = 0.0
+            pd += (a.dlsp_pitch_rad - pd) * sch
+        self.pd_now = pd
+        tau_trunk = a.kp_pitch * (pd - g["pitch"]) - a.kd_pitch * g["pitch_rate"]
         sh = g["shoulder"]
         for j in range(2):
             cj = g["crutch"][j]
@@ -166,10 +244,11 @@ class Walker:
             # trunk pitch (the shoulder spring: a PD on the absolute pitch error, k_s per
             # crutch), plus an extra PD share limited by what the tip friction can hold
             if a.shoulder == "spring":
-                base = self.a_land[j] - self.pitch_des
+                base = self.a_land[j] - pd
             else:  # "pin": no torque beyond the extra share
                 base = rel
             extra = -tau_trunk / max(1, len(planted))  # on the crutch
+            self.extra_raw[j] = extra
             lim = a.friction_use * fn[j] * self.L
             extra = max(-lim, min(lim, extra))
             m.u[4 + j] = base + extra / self.k_sh
@@ -178,8 +257,13 @@ class Walker:
                 # trunk pitches back (pitch > desired), more when it pitches forward
                 e = (math.sin(cj["angle"]), -math.cos(cj["angle"]))  # top -> tip
                 nrm = (-e[1], e[0])
-                f = (a.push_fraction * self.weight
-                     + a.kf_pitch * (self.pitch_des - g["pitch"]) - a.df_pitch * g["pitch_rate"])
+                f = (
+                    a.push_fraction * self.weight
+                    + a.kf_pitch * (pd - g["pitch"])
+                    - a.df_pitch * g["pitch_rate"]
+                )
+                if a.push_for_torque:  # push enough for the tip friction to hold the torque
+                    f = max(f, abs(self.extra_raw[j]) / (a.friction_use * self.L))
                 f = max(0.0, min(a.push_max_fraction * self.weight, f))
                 self.f_push[j] = f
                 cur = (cj["top"][0] - sh[0], cj["top"][1] - sh[1])
@@ -191,8 +275,7 @@ class Walker:
             else:
                 m.u[6 + 2 * j], m.u[7 + 2 * j] = self.hold[j]
         if a.ideal_kp or a.ideal_kd:
-            m.u[10] = (a.ideal_kp * (self.pitch_des - g["pitch"])
-                       - a.ideal_kd * g["pitch_rate"])
+            m.u[10] = a.ideal_kp * (pd - g["pitch"]) - a.ideal_kd * g["pitch_rate"]
             self.ideal_peak = max(self.ideal_peak, abs(m.u[10]))
         return tau_trunk
 
@@ -203,11 +286,26 @@ def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=No
     m, ctl = w.m, w.ctl
     n = round(seconds / H)
     per = odom.step_period_s
-    stats = {"peak_crutch_N": 0.0, "peak_tau": [0.0] * 4, "peak_pow": [0.0] * 4,
-             "com_min": 9.0, "slsp_samples": 0, "slsp_in_area": 0, "slsp_behind": 0,
-             "slsp_ahead": 0, "fell_at": None, "steps": [], "front_x": [], "ideal_abs": [0.0, 0.0],
-             "ideal_n": [0, 0], "peak_tau_trunk": 0.0}
+    stats = {
+        "peak_crutch_N": 0.0,
+        "peak_tau": [0.0] * 4,
+        "peak_pow": [0.0] * 4,
+        "com_min": 9.0,
+        "slsp_samples": 0,
+        "slsp_in_area": 0,
+        "slsp_behind": 0,
+        "slsp_ahead": 0,
+        "fell_at": None,
+        "steps": [],
+        "front_x": [],
+        "ideal_abs": [0.0, 0.0],
+        "ideal_n": [0, 0],
+        "ideal_over_cap": 0,
+        "peak_tau_trunk": 0.0,
+    }
     last_half = -1
+    lean_phi = 0.0
+    half_u_prev = 0.0
     out = None
     walk_t0 = arm.start_delay_s
     for k in range(n):
@@ -217,8 +315,62 @@ def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=No
         foot_x, crutch_x, cop_x = y[20:22], y[22], y[23]
         mode = MODE_WALK if (arm.walk and t >= walk_t0) else 0
         out = ctl.step(t, q[:4], qd[:4], list(foot_x), crutch_x, cop_x, mode)
-        tau = out[0:4]
+        tau = list(out[0:4])
+        if arm.hip_offset_rad:  # a constant hip-flexion offset of the references (lean)
+            for i in range(2):
+                tau[i] = max(
+                    -odom.tau_max_hip,
+                    min(
+                        odom.tau_max_hip,
+                        tau[i] + odom.kp_hip * arm.hip_offset_rad * min(1.0, t / 3.0),
+                    ),
+                )
+        if arm.hip_pitch_kp or arm.hip_pitch_kd:
+            g0 = w.geometry()
+            # flexion torque pitches the trunk forward (reaction): pitched back -> flex
+            th = arm.hip_pitch_kp * (g0["pitch"] - w.pd_now) + arm.hip_pitch_kd * g0["pitch_rate"]
+            sup = int(out[13])
+            if sup == DLSP:
+                legs = (0, 1)
+            elif arm.hip_pitch_phases == "all":
+                legs = (sup - 1,)  # SLSP_LEFT = 1 -> stance leg 0
+            else:
+                legs = ()
+            fsum = y[12] + y[13]
+            for i in legs:
+                if arm.hip_pitch_blend and fsum > 1.0:
+                    # the loaded hip is the trunk controller: blend by the foot's load share
+                    wi = y[12 + i] / fsum if sup == DLSP else 1.0
+                    x = wi * th + (1.0 - wi) * tau[i]
+                else:
+                    x = tau[i] + th / len(legs)
+                tau[i] = max(-odom.tau_max_hip, min(odom.tau_max_hip, x))
+        if arm.lean_k:
+            # controller-side option: in DLSP lean the trunk forward (both hips flex) until
+            # the COG is lean_ahead_m ahead of the front ankle; low-pass, then held/decays
+            sup = int(out[13])
+            if (
+                sup == DLSP
+                and mode == MODE_WALK
+                and half_u_prev >= arm.lean_u0
+                and w.state == ["planted", "planted"]
+            ):
+                xf = max(foot_x)
+                target = max(
+                    0.0, min(arm.lean_max_rad, arm.lean_k * (xf + arm.lean_ahead_m - y[24]))
+                )
+            else:
+                target = 0.0
+            lean_phi += (target - lean_phi) * H / arm.lean_tau_s
+            w.lean_phi = lean_phi
+            legs = (0, 1) if sup == DLSP else ((sup - 1,) if sup else ())
+            for i in legs:
+                tau[i] = max(
+                    -odom.tau_max_hip, min(odom.tau_max_hip, tau[i] + odom.kp_hip * lean_phi)
+                )
+            stats["lean_max"] = max(stats.get("lean_max", 0.0), lean_phi)
         m.u[0:4] = tau
+        half_u_prev = 0.0 if mode != MODE_WALK else (out[12] if out[12] < 0.5 else out[12] - 0.5)
         phase, support = out[12], int(out[13])
         tw = t - walk_t0
         if mode == MODE_WALK:
@@ -239,6 +391,11 @@ def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=No
             stats["peak_pow"][i] = max(stats["peak_pow"][i], abs(tau[i] * qd[i]))
         stats["com_min"] = min(stats["com_min"], g["com_y"])
         ph = 0 if support == DLSP else 1
+        # could the planted crutches have given the ideal moment?  Rough bound: shoulder
+        # torque <= 0.5 F L per loaded crutch (tip friction, mu 0.8 less the axial share)
+        cap = sum(0.5 * y[18 + j] * w.L for j in range(2) if w.state[j] == "planted")
+        if m.u[10] != 0.0:
+            stats["ideal_over_cap"] += abs(m.u[10]) > cap
         stats["ideal_abs"][ph] += abs(m.u[10])
         stats["ideal_n"][ph] += 1
         if mode == MODE_WALK and support != DLSP and tw >= odom.ramp_s:
@@ -252,48 +409,76 @@ def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=No
             else:
                 stats["slsp_ahead"] += 1
         if trace is not None and k % 20 == 0:
-            trace.append([round(t, 3), *[round(v, 4) for v in y[:4]], round(g["pitch"], 4),
-                          round(g["com_y"], 4), *[round(v, 1) for v in y[12:14]],
-                          *[round(v, 1) for v in y[18:20]], *[round(v, 4) for v in y[20:24]],
-                          round(tau_tr, 1), *w.state, round(half_u, 3), support,
-                          *[round(v, 1) for v in tau],
-                          *[round(c, 3) for cj in g["crutch"] for c in cj["tip"]],
-                          *[round(c, 3) for c in g["shoulder"]],
-                          *[round(v, 3) for v in m.u[4:10]]])
+            trace.append(
+                [
+                    round(t, 3),
+                    *[round(v, 4) for v in y[:4]],
+                    round(g["pitch"], 4),
+                    round(g["com_y"], 4),
+                    *[round(v, 1) for v in y[12:14]],
+                    *[round(v, 1) for v in y[18:20]],
+                    *[round(v, 4) for v in y[20:24]],
+                    round(tau_tr, 1),
+                    *w.state,
+                    round(half_u, 3),
+                    support,
+                    *[round(v, 1) for v in tau],
+                    *[round(c, 3) for cj in g["crutch"] for c in cj["tip"]],
+                    *[round(c, 3) for c in g["shoulder"]],
+                    *[round(v, 3) for v in m.u[4:11]],
+                ]
+            )
         if mode == MODE_WALK and half_index != last_half:
             if last_half >= 0:
-                sl = foot_x[1 - stance] - foot_x[stance]  # the previous swing leg vs stance
                 prev_swing = (odom.first_swing + last_half) % 2
                 sl = foot_x[prev_swing] - foot_x[1 - prev_swing]
                 stats["steps"].append(round(sl, 4))
                 stats["front_x"].append(round(max(foot_x), 4))
                 if verbose:
-                    print(f"t={t:6.2f} step {last_half + 1}: leg {'LR'[prev_swing]} "
-                          f"step length {sl:+.3f} m, feet {foot_x[0]:+.3f} {foot_x[1]:+.3f},"
-                          f" tips {crutch_x:+.3f}, pitch {math.degrees(g['pitch']):+.1f} deg,"
-                          f" com_y {g['com_y']:.3f}", flush=True)
+                    print(
+                        f"t={t:6.2f} step {last_half + 1}: leg {'LR'[prev_swing]} "
+                        f"step length {sl:+.3f} m, feet {foot_x[0]:+.3f} {foot_x[1]:+.3f},"
+                        f" tips {crutch_x:+.3f}, pitch {math.degrees(g['pitch']):+.1f} deg,"
+                        f" com_y {g['com_y']:.3f}",
+                        flush=True,
+                    )
             last_half = half_index
         if abs(g["pitch"]) > 0.7 or g["com_y"] < 0.6:
             stats["fell_at"] = round(t, 3)
             if verbose:
-                print(f"FELL at t={t:.3f}: pitch {math.degrees(g['pitch']):.1f} deg, "
-                      f"com_y {g['com_y']:.3f}", flush=True)
+                print(
+                    f"FELL at t={t:.3f}: pitch {math.degrees(g['pitch']):.1f} deg, "
+                    f"com_y {g['com_y']:.3f}",
+                    flush=True,
+                )
             break
         m.step(t, H)
     wall = time.perf_counter() - wall0
     sim_t = (k + 1) * H
+    stats["ideal_over_cap_fraction"] = round(stats.pop("ideal_over_cap") / (k + 1), 3)
     steps_ok = sum(1 for s in stats["steps"] if s > 0.1)
-    stats.update(sim_s=round(sim_t, 3), wall_s=round(wall, 1),
-                 wall_per_sim_s=round(wall / sim_t, 3), steps_forward=steps_ok,
-                 slsp_in_area_fraction=(round(stats["slsp_in_area"] / stats["slsp_samples"], 3)
-                                        if stats["slsp_samples"] else None),
-                 peak_tau=[round(v, 1) for v in stats["peak_tau"]],
-                 peak_pow=[round(v, 1) for v in stats["peak_pow"]],
-                 peak_crutch_N=round(stats["peak_crutch_N"], 1),
-                 com_min=round(stats["com_min"], 4), peak_tau_trunk=round(stats["peak_tau_trunk"], 1),
-                 weight_N=round(w.weight, 1),
-                 mean_abs_ideal_dlsp_slsp_Nm=[round(a / max(1, n), 1) for a, n in
-                                              zip(stats["ideal_abs"], stats["ideal_n"], strict=True)], peak_ideal_trunk_Nm=round(w.ideal_peak, 1))
+    stats.update(
+        sim_s=round(sim_t, 3),
+        wall_s=round(wall, 1),
+        wall_per_sim_s=round(wall / sim_t, 3),
+        steps_forward=steps_ok,
+        slsp_in_area_fraction=(
+            round(stats["slsp_in_area"] / stats["slsp_samples"], 3)
+            if stats["slsp_samples"]
+            else None
+        ),
+        peak_tau=[round(v, 1) for v in stats["peak_tau"]],
+        peak_pow=[round(v, 1) for v in stats["peak_pow"]],
+        peak_crutch_N=round(stats["peak_crutch_N"], 1),
+        com_min=round(stats["com_min"], 4),
+        peak_tau_trunk=round(stats["peak_tau_trunk"], 1),
+        weight_N=round(w.weight, 1),
+        mean_abs_ideal_dlsp_slsp_Nm=[
+            round(a / max(1, n), 1)
+            for a, n in zip(stats["ideal_abs"], stats["ideal_n"], strict=True)
+        ],
+        peak_ideal_trunk_Nm=round(w.ideal_peak, 1),
+    )
     m.terminate()
     return stats
 
@@ -317,22 +502,87 @@ def main():
     ap.add_argument("--kd-hip", type=float, default=OdomParams.kd_hip)
     ap.add_argument("--kp-knee", type=float, default=OdomParams.kp_knee)
     ap.add_argument("--kd-knee", type=float, default=OdomParams.kd_knee)
-    ap.add_argument("--dlsp-area", type=float, nargs=2, default=None,
-                    help="ODOM DLSP COP area (fractions of rear -> front foot)")
+    ap.add_argument(
+        "--dlsp-area",
+        type=float,
+        nargs=2,
+        default=None,
+        help="ODOM DLSP COP area (fractions of rear -> front foot)",
+    )
     ap.add_argument("--phi-max", type=float, default=OdomParams.phi_max_rad)
-    ap.add_argument("--ideal", type=float, nargs=2, default=(0.0, 0.0),
-                    help="diagnostic ideal trunk-pitch PD kp kd (external torque)")
+    ap.add_argument(
+        "--ideal",
+        type=float,
+        nargs=2,
+        default=(0.0, 0.0),
+        help="diagnostic ideal trunk-pitch PD kp kd (external torque)",
+    )
+    ap.add_argument("--hand-d", type=float, default=ArmParams.hand_damping_force)
+    ap.add_argument("--hip-pitch", type=float, nargs=2, default=(0.0, 0.0))
+    ap.add_argument("--hip-pitch-phases", default="dlsp")
+    ap.add_argument("--hip-offset", type=float, default=0.0, help="deg")
+    ap.add_argument("--push-for-torque", action="store_true")
+    ap.add_argument("--windows", type=float, nargs=4, default=None, help="u0 u1 u0 u1")
+    ap.add_argument("--flip-dlsp", action="store_true")
+    ap.add_argument(
+        "--lean",
+        type=float,
+        nargs=3,
+        default=(0.0, 0.03, 0.35),
+        help="k [rad/m], ahead [m], max [rad]",
+    )
+    ap.add_argument("--lean-u0", type=float, default=0.25)
+    ap.add_argument("--lean-couple", type=float, default=1.0)
+    ap.add_argument("--friction-zone", type=float, default=0.0)
+    ap.add_argument("--hip-pitch-blend", action="store_true")
+    ap.add_argument("--dlsp-pitch", type=float, default=None, help="deg")
+    ap.add_argument("--dlsp-ramp", type=float, default=0.1)
     ap.add_argument("--tau-max", type=float, default=OdomParams.tau_max_hip)
     ap.add_argument("--trace", default=None, help="write a 50 Hz trace (json) here")
     a = ap.parse_args()
-    arm = ArmParams(kp_pitch=a.kp, kd_pitch=a.kd, axial=a.axial, push_fraction=a.push,
-                    tip_ahead_m=a.ahead, walk=not a.stand,
-                    shoulder=a.shoulder, kf_pitch=a.kf, df_pitch=a.df,
-                    friction_use=a.friction_use, ideal_kp=a.ideal[0], ideal_kd=a.ideal[1],
-                    pitch_des_rad=None if a.pitch_des is None else math.radians(a.pitch_des))
-    odom = replace(OdomParams(), odom_enable=a.odom, kp_hip=a.kp_hip, kd_hip=a.kd_hip,
-                   kp_knee=a.kp_knee, kd_knee=a.kd_knee, tau_max_hip=a.tau_max,
-                   tau_max_knee=a.tau_max, phi_max_rad=a.phi_max)
+    arm = ArmParams(
+        kp_pitch=a.kp,
+        kd_pitch=a.kd,
+        axial=a.axial,
+        push_fraction=a.push,
+        tip_ahead_m=a.ahead,
+        walk=not a.stand,
+        shoulder=a.shoulder,
+        kf_pitch=a.kf,
+        df_pitch=a.df,
+        friction_use=a.friction_use,
+        ideal_kp=a.ideal[0],
+        ideal_kd=a.ideal[1],
+        hand_damping_force=a.hand_d,
+        hip_pitch_kp=a.hip_pitch[0],
+        hip_pitch_kd=a.hip_pitch[1],
+        hip_pitch_phases=a.hip_pitch_phases,
+        hip_pitch_blend=a.hip_pitch_blend,
+        dlsp_ramp=a.dlsp_ramp,
+        dlsp_pitch_rad=None if a.dlsp_pitch is None else math.radians(a.dlsp_pitch),
+        hip_offset_rad=math.radians(a.hip_offset),
+        push_for_torque=a.push_for_torque,
+        flip_dlsp=a.flip_dlsp,
+        friction_zone_mps=a.friction_zone,
+        lean_k=a.lean[0],
+        lean_ahead_m=a.lean[1],
+        lean_max_rad=a.lean[2],
+        lean_u0=a.lean_u0,
+        lean_couple=a.lean_couple,
+        windows=(tuple(a.windows[:2]), tuple(a.windows[2:])) if a.windows else ArmParams.windows,
+        pitch_des_rad=None if a.pitch_des is None else math.radians(a.pitch_des),
+    )
+    odom = replace(
+        OdomParams(),
+        odom_enable=a.odom,
+        kp_hip=a.kp_hip,
+        kd_hip=a.kd_hip,
+        kp_knee=a.kp_knee,
+        kd_knee=a.kd_knee,
+        tau_max_hip=a.tau_max,
+        tau_max_knee=a.tau_max,
+        phi_max_rad=a.phi_max,
+    )
     if a.dlsp_area:
         odom = replace(odom, dlsp_area_low=a.dlsp_area[0], dlsp_area_high=a.dlsp_area[1])
     trace = [] if a.trace else None

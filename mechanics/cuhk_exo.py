@@ -21,6 +21,10 @@ Contact: heel and ball of each foot, and each crutch tip, against flat ground
 REFERENCE.md eqs. 3-8) and COG (link COMs, eq. 15) are outputs, as are the ankle and crutch-tip
 positions the ODOM controller needs.
 
+Diagnostic input ``trunk_torque`` (N m, counter-clockwise = the trunk pitches back; default
+0): an external torque on the trunk from nowhere -- not physical, for measuring what trunk
+pitch support a gait needs (bench/cuhk_exo_walk.py ``--ideal``; docs/decisions.md).
+
 Angles (outputs ``q``/``qd``, order hip_l, hip_r, knee_l, knee_r, ankle_l, ankle_r; flexion
 and dorsiflexion positive, 0 upright): hip = theta_thigh - theta_trunk, knee = theta_thigh -
 theta_shank, ankle = theta_foot - theta_shank.  Joint torques ``tau`` (hip_l, hip_r, knee_l,
@@ -187,7 +191,8 @@ class CuhkExo:
     Inputs: ``tau`` [hip_l, hip_r, knee_l, knee_r] (N m, flexion positive), ``crutch_angle``
     [left, right] (rad, set point of the crutch relative to the trunk, forward positive;
     ``standing_crutch_angle_rad`` places the tips ``tip_ahead_m`` ahead of the ankles),
-    ``hand_offset`` [x_l, y_l, x_r, y_r] (m, handle relative to the shoulder, ground frame).
+    ``hand_offset`` [x_l, y_l, x_r, y_r] (m, handle relative to the shoulder, ground frame),
+    ``trunk_torque`` (N m, diagnostic external torque on the trunk, module docstring).
     Outputs: see the module docstring and ``output_ports``; forces in N (ground on the body,
     up positive), positions in m along the walking direction (x, ground frame).
     """

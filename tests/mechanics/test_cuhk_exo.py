@@ -75,3 +75,18 @@ def test_raising_the_hands_lifts_the_crutches():
     after = dict(zip([p.name for p in m.output_ports], _split(m), strict=True))
     assert after["crutch_fn"] == [0.0, 0.0]
     assert sum(after["foot_fn"]) == pytest.approx(m.total_mass_kg * G_MPS2, rel=0.05)
+
+
+def test_diagnostic_trunk_torque_pitches_the_trunk():
+    # the diagnostic input (an external torque on the trunk, CCW = back): 0 by default, a
+    # positive torque pitches the trunk back and unloads the crutches in front
+    m = _stand(66.0, 1.70, seconds=0.2)
+    assert m.u[10] == 0.0
+    pitch0 = m.y[26]
+    m.u[10] = 40.0
+    for k in range(200, 700):
+        y = m.y
+        m.u[:4] = [-KP * y[i] - KD * y[6 + i] for i in range(4)]
+        m.step(k * H, H)
+    after = dict(zip([p.name for p in m.output_ports], _split(m), strict=True))
+    assert after["trunk_pitch"][0] > pitch0
