@@ -107,6 +107,7 @@ class ArmParams:
     friction_zone_mps: float = 0.0  # 0: the yaml's (0.02 m/s); smaller = less creep
     ideal_kp: float = 0.0  # diagnostic: ideal external trunk-pitch PD (input trunk_torque)
     ideal_kd: float = 0.0
+    ideal_phases: str = "all"  # "all" | "dlsp" | "slsp"
     hand_damping_force: float = 200.0  # axial = force, planted: hand damper (N s/m)
     friction_use: float = 0.3  # extra shoulder torque <= this * F_tip * L (tip friction)
     start_delay_s: float = 0.0  # walking starts after this standing time
@@ -144,6 +145,7 @@ class Walker:
         self.land_count = [0, 0]
         self.extra_raw = [0.0, 0.0]
         self.lean_phi = 0.0
+        self.support = DLSP
         self.ideal_peak = 0.0
         self.d_hand = cr.hand_damping_Ns_per_m
         self.d_set = [self.d_hand, self.d_hand]
@@ -275,7 +277,8 @@ class Walker:
             else:
                 m.u[6 + 2 * j], m.u[7 + 2 * j] = self.hold[j]
         if a.ideal_kp or a.ideal_kd:
-            m.u[10] = a.ideal_kp * (pd - g["pitch"]) - a.ideal_kd * g["pitch_rate"]
+            on = a.ideal_phases == "all" or (a.ideal_phases == "dlsp") == (self.support == DLSP)
+            m.u[10] = (a.ideal_kp * (pd - g["pitch"]) - a.ideal_kd * g["pitch_rate"]) * on
             self.ideal_peak = max(self.ideal_peak, abs(m.u[10]))
         return tau_trunk
 
@@ -382,6 +385,7 @@ def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=No
         stance = 1 - swing_leg
         front = max(range(2), key=lambda i: foot_x[i])
         g = w.geometry()
+        w.support = support
         tau_tr = w.arms(t, g, half_u, half_index, foot_x[front])
         # measurements
         stats["peak_crutch_N"] = max(stats["peak_crutch_N"], *y[18:20])
@@ -517,6 +521,7 @@ def main():
         default=(0.0, 0.0),
         help="diagnostic ideal trunk-pitch PD kp kd (external torque)",
     )
+    ap.add_argument("--ideal-phases", default="all")
     ap.add_argument("--hand-d", type=float, default=ArmParams.hand_damping_force)
     ap.add_argument("--hip-pitch", type=float, nargs=2, default=(0.0, 0.0))
     ap.add_argument("--hip-pitch-phases", default="dlsp")
@@ -553,6 +558,7 @@ def main():
         friction_use=a.friction_use,
         ideal_kp=a.ideal[0],
         ideal_kd=a.ideal[1],
+        ideal_phases=a.ideal_phases,
         hand_damping_force=a.hand_d,
         hip_pitch_kp=a.hip_pitch[0],
         hip_pitch_kd=a.hip_pitch[1],
