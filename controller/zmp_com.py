@@ -70,8 +70,14 @@ Per control sample k (step T = 1 ms, AutoLEE-II's 1 kHz EtherCAT loop, REFERENCE
    clamped (the leg points at the target) and ``ik_clamped`` counts such samples.
 5. qd_ref = (q_ref(k+1) - q_ref(k)) / T, q_ref(k+1) from the state already advanced to
    k+1 (the average reference velocity over the hold interval [t, t+T)); per joint
-   tau = kp (q_ref - q) + kd (qd_ref - qd) with hip / knee / ankle gain groups, limited as
-   controller/pd_trajectory.py clamp_torque (fmus/common/torque_limit.h).
+   tau = kp (q_ref - q) + kd (qd_ref - qd) [+ ff_gain tau_ff] with hip / knee / ankle gain
+   groups, limited as controller/pd_trajectory.py clamp_torque (fmus/common/torque_limit.h).
+   Static feedforward tau_ff (only while ff_gain > 0; computed at each sample from q_ref):
+   the joint torques that hold each leg in its reference posture under the weight of its
+   links and the planned support load (:func:`support_load`, :func:`static_leg_torques`),
+   from the controller's own mass model of the legs (``ff_*`` parameters, estimates for
+   the nominal wearer): with it the PD only corrects errors, so much lower gains track the
+   walk (bench/autolee2_walk_explore.py).
 
 Modes (input ``mode``): 0 = stand (hold posture, CoM at the support centre + offsets),
 1 = walk, 2 = squat (pelvis height - squat_depth_m (1 - cos(2 pi tau / squat_period_s)) / 2,
@@ -272,6 +278,59 @@ class ZmpComParams:
         0.0,
     )
 
+    # --- static feedforward (gravity and support load of the legs; estimates from the
+    # preset's model, mechanics/autolee2.py: exoskeleton link split + Winter segments of the
+    # nominal 66 kg / 1.65 m wearer, whole system 150.7 kg)
+    ff_gain: float = _f(
+        0.0,
+        238,
+        "1",
+        "gain of the static feedforward: per joint the torque that holds the planned leg "
+        "posture under the links' weight and the planned support load (0 = off)",
+        "tunable",
+        0.0,
+        2.0,
+    )
+    ff_total_mass_kg: float = _f(
+        150.7, 239, "kg", "mass the feet carry (wearer + exoskeleton, estimate)", lo=0.0, hi=1e3
+    )
+    ff_thigh_kg: float = _f(14.6, 240, "kg", "thigh link + thigh (estimate)", lo=0.0, hi=1e3)
+    ff_shank_kg: float = _f(9.069, 241, "kg", "shank link + shank (estimate)", lo=0.0, hi=1e3)
+    ff_ankle_kg: float = _f(4.0, 242, "kg", "ankle mechanism (estimate)", lo=0.0, hi=1e3)
+    ff_foot_kg: float = _f(6.957, 243, "kg", "foot plates + foot (estimate)", lo=0.0, hi=1e3)
+    ff_thigh_com: float = _f(
+        0.45, 244, "1", "thigh COM below the hip / thigh length (estimate)", lo=0.0, hi=1.0
+    )
+    ff_shank_com: float = _f(
+        0.43, 245, "1", "shank COM below the knee / shank length (estimate)", lo=0.0, hi=1.0
+    )
+    ff_foot_com_x_m: float = _f(
+        0.019, 246, "m", "foot COM ahead of the ankle (the sole centre)", lo=-0.5, hi=0.5
+    )
+    ff_foot_com_z_m: float = _f(
+        -0.096, 247, "m", "foot COM above the ankle (negative: below)", lo=-0.5, hi=0.5
+    )
+    ff_cop_x_min_m: float = _f(
+        -0.116,
+        248,
+        "m",
+        "single support: the planned ZMP is clamped into the sole x -12.6..16.4 cm "
+        "(REFERENCE.md) less 1 cm, rear limit relative to the ankle",
+        lo=-0.5,
+        hi=0.5,
+    )
+    ff_cop_x_max_m: float = _f(
+        0.154, 249, "m", "front limit of that clamp relative to the ankle", lo=-0.5, hi=0.5
+    )
+    ff_cop_half_width_m: float = _f(
+        0.055,
+        250,
+        "m",
+        "lateral limit of that clamp (half the 13 cm foot less 1 cm, REFERENCE.md)",
+        lo=0.0,
+        hi=0.5,
+    )
+
     def __post_init__(self) -> None:
         problem = check_params(self)
         if problem:
@@ -354,7 +413,30 @@ def check_params(p: ZmpComParams) -> str | None:
         v = getattr(p, name)
         if not math.isfinite(v) or v < 0.0:
             return f"{name} must be finite and >= 0"
+    for name, lo, hi, msg in _FF_RANGES:
+        if not _in(getattr(p, name), lo, hi):
+            return msg
+    if not p.ff_cop_x_min_m < p.ff_cop_x_max_m:
+        return "ff_cop_x_min_m must be < ff_cop_x_max_m"
     return None
+
+
+# the feedforward parameters' ranges, in check order (the C twin has the same messages)
+_FF_RANGES = (
+    ("ff_gain", 0.0, 2.0, "ff_gain must be finite and in [0, 2]"),
+    ("ff_total_mass_kg", 0.0, 1e3, "ff_total_mass_kg must be finite and in [0, 1000]"),
+    ("ff_thigh_kg", 0.0, 1e3, "ff_thigh_kg must be finite and in [0, 1000]"),
+    ("ff_shank_kg", 0.0, 1e3, "ff_shank_kg must be finite and in [0, 1000]"),
+    ("ff_ankle_kg", 0.0, 1e3, "ff_ankle_kg must be finite and in [0, 1000]"),
+    ("ff_foot_kg", 0.0, 1e3, "ff_foot_kg must be finite and in [0, 1000]"),
+    ("ff_thigh_com", 0.0, 1.0, "ff_thigh_com must be finite and in [0, 1]"),
+    ("ff_shank_com", 0.0, 1.0, "ff_shank_com must be finite and in [0, 1]"),
+    ("ff_foot_com_x_m", -0.5, 0.5, "ff_foot_com_x_m must be finite and in [-0.5, 0.5]"),
+    ("ff_foot_com_z_m", -0.5, 0.5, "ff_foot_com_z_m must be finite and in [-0.5, 0.5]"),
+    ("ff_cop_x_min_m", -0.5, 0.5, "ff_cop_x_min_m must be finite and in [-0.5, 0.5]"),
+    ("ff_cop_x_max_m", -0.5, 0.5, "ff_cop_x_max_m must be finite and in [-0.5, 0.5]"),
+    ("ff_cop_half_width_m", 0.0, 0.5, "ff_cop_half_width_m must be finite and in [0, 0.5]"),
+)
 
 
 # ------------------------------------------------------------------ leg kinematics
@@ -429,6 +511,104 @@ def leg_fk(
     r_foot = _mm(_mm(r_shank, _ry(-adp)), _rx(side * aie))
     sole = _mv(r_foot, [0.0, 0.0, -ankle_height])
     return ankle, r_foot, [ankle[i] + sole[i] for i in range(3)]
+
+
+# ------------------------------------------------------------------ static feedforward
+
+
+def _mul3(a, b):
+    """3x3 product, each element summed left to right (as the C twin)."""
+    return [
+        [a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j] for j in range(3)]
+        for i in range(3)
+    ]
+
+
+def _rot3(a, v):
+    return [a[i][0] * v[0] + a[i][1] * v[1] + a[i][2] * v[2] for i in range(3)]
+
+
+def static_leg_torques(q6, side: float, p: ZmpComParams, f_z: float, cop) -> list[float]:
+    """Joint torques (HAA, HFE, HEE, KFE, AIE, ADP) that hold one leg in posture q6 (pelvis
+    upright) under the weight of its links and a vertical ground reaction f_z [N] on the
+    sole at ``cop`` (x, y, z relative to the hip centre; f_z = 0: a swing leg).
+
+    Statics of the chain distal of each joint j (axis e_j through p_j): the moment about
+    the hip of the distal links' weight and the ground reaction, M = sum_b (c_b x m_b g) +
+    cop x F, and their sum F = sum_b m_b g + F; then tau_j = -e_j . (M - p_j x F), the
+    joint torque that balances them (Featherstone & Orin, "Dynamics", Springer Handbook of
+    Robotics 2008, statics of a serial chain).  Bodies: thigh (COM ff_thigh_com of the
+    thigh below the hip), shank (ff_shank_com below the knee), ankle mechanism (at the
+    ankle centre), foot (ff_foot_com_x_m / _z_m in the foot frame); g = -G along z."""
+    haa, hfe, hee, kfe, aie, adp = q6
+    l1, l2 = p.thigh_length_m, p.shank_length_m
+    r0 = _rz(side * hee)
+    r1 = _mul3(r0, _rx(side * haa))
+    rt = _mul3(r1, _ry(-hfe))
+    rs = _mul3(rt, _ry(kfe))
+    ra = _mul3(rs, _ry(-adp))
+    rf = _mul3(ra, _rx(side * aie))
+    knee = _rot3(rt, (0.0, 0.0, -l1))
+    d_s = _rot3(rs, (0.0, 0.0, -l2))
+    ankle = [knee[0] + d_s[0], knee[1] + d_s[1], knee[2] + d_s[2]]
+    c_t = _rot3(rt, (0.0, 0.0, -p.ff_thigh_com * l1))
+    d_c = _rot3(rs, (0.0, 0.0, -p.ff_shank_com * l2))
+    c_s = [knee[0] + d_c[0], knee[1] + d_c[1], knee[2] + d_c[2]]
+    d_f = _rot3(rf, (p.ff_foot_com_x_m, 0.0, p.ff_foot_com_z_m))
+    c_f = [ankle[0] + d_f[0], ankle[1] + d_f[1], ankle[2] + d_f[2]]
+    hip = [0.0, 0.0, 0.0]
+    # (axis, point, distal bodies as (mass, COM)), joints in HAA..ADP order
+    m_t, m_s, m_a, m_f = p.ff_thigh_kg, p.ff_shank_kg, p.ff_ankle_kg, p.ff_foot_kg
+    leg = ((m_t, c_t), (m_s, c_s), (m_a, ankle), (m_f, c_f))
+    joints = (
+        (_rot3(r0, (side, 0.0, 0.0)), hip, leg),  # HAA
+        (_rot3(r1, (0.0, -1.0, 0.0)), hip, leg),  # HFE
+        ((0.0, 0.0, side), hip, leg),  # HEE
+        (_rot3(rt, (0.0, 1.0, 0.0)), knee, leg[1:]),  # KFE
+        (_rot3(ra, (side, 0.0, 0.0)), ankle, leg[3:]),  # AIE
+        (_rot3(rs, (0.0, -1.0, 0.0)), ankle, leg[2:]),  # ADP
+    )
+    g = -G
+    tau = [0.0] * 6
+    for j, (e, pj, bodies) in enumerate(joints):
+        sx = sy = sm = 0.0
+        for m, c in bodies:
+            sx = sx + m * c[0]
+            sy = sy + m * c[1]
+            sm = sm + m
+        # (sum m c) x (0, 0, g) + cop x (0, 0, f_z); total force (0, 0, sm g + f_z)
+        mx = sy * g + cop[1] * f_z
+        my = -(sx * g) - cop[0] * f_z
+        fz = sm * g + f_z
+        # p_j x (0, 0, fz) = (p_y fz, -p_x fz, 0)
+        tau[j] = -(e[0] * (mx - pj[1] * fz) + e[1] * (my + pj[0] * fz))
+    return tau
+
+
+def support_load(p: ZmpComParams, so: dict) -> tuple[tuple[float, float], tuple]:
+    """Planned vertical ground reaction per foot [N] and its point (x, y, world) from the
+    sample's plan (``sample_out``): single support all of ff_total_mass_kg g on the stance
+    foot at the planned ZMP clamped into its sole; double support split by where the
+    planned ZMP lies along the line between the sole centres (lever rule), each at its sole
+    centre."""
+    w = p.ff_total_mass_kg * G
+    zx, zy = so["zmp_plan_x"], so["zmp_plan_y"]
+    ax, ay = so["ankle_x"], so["ankle_y"]
+    c0x, c1x = ax[0] + p.sole_offset_x_m, ax[1] + p.sole_offset_x_m
+    sup = so["support"]
+    if sup == 0.0:
+        dx, dy = c0x - c1x, ay[0] - ay[1]
+        a = ((zx - c1x) * dx + (zy - ay[1]) * dy) / (dx * dx + dy * dy)
+        a = 1.0 if a > 1.0 else (0.0 if a < 0.0 else a)
+        return (a * w, (1.0 - a) * w), ((c0x, ay[0]), (c1x, ay[1]))
+    leg = 0 if sup == 1.0 else 1
+    cx, lo, hi = zx, ax[leg] + p.ff_cop_x_min_m, ax[leg] + p.ff_cop_x_max_m
+    cx = lo if cx < lo else (hi if cx > hi else cx)
+    cy, lo, hi = zy, ay[leg] - p.ff_cop_half_width_m, ay[leg] + p.ff_cop_half_width_m
+    cy = lo if cy < lo else (hi if cy > hi else cy)
+    f = (w, 0.0) if leg == 0 else (0.0, w)
+    cops = ((cx, cy), (c1x, ay[1])) if leg == 0 else ((c0x, ay[0]), (cx, cy))
+    return f, cops
 
 
 # ------------------------------------------------------------------ gait plan
@@ -704,6 +884,7 @@ class ZmpCom:
         self.ik_clamped = 0.0
         self.q_ref = [0.0] * N_JOINTS
         self.qd_ref = [0.0] * N_JOINTS
+        self.tau_ff = [0.0] * N_JOINTS  # static feedforward of the last sample (ff_gain > 0)
         self.sample_out: dict | None = None
 
     # -------------------------------------------------------------- reference
@@ -859,6 +1040,14 @@ class ZmpCom:
             ankle_y=(ank[2], ank[3]),
             ankle_z=(ank[4], ank[5]),
         )
+        if p.ff_gain != 0.0:  # static feedforward for the posture and load of sample k
+            f, cops = support_load(p, self.sample_out)
+            for leg in range(N_LEGS):
+                side = 1.0 if leg == 0 else -1.0
+                hx, hy = pelvis[0], pelvis[1] + leg_y(p, leg)
+                cop = (cops[leg][0] - hx, cops[leg][1] - hy, fz[leg] - pelvis[2])
+                q6 = q_now[6 * leg : 6 * leg + 6]
+                self.tau_ff[6 * leg : 6 * leg + 6] = static_leg_torques(q6, side, p, f[leg], cop)
 
         # preview servo: jerk, then the cart-table update
         # sum_{j=1..N} Gp(j) ref(k+j) in j order (the C loop): ring slots h+1 .. N, then
@@ -926,6 +1115,8 @@ class ZmpCom:
             else:
                 kp, kd, lim = p.kp_ankle, p.kd_ankle, p.tau_max_ankle
             x = kp * (self.q_ref[i] - q[i]) + kd * (self.qd_ref[i] - qd[i])
+            if p.ff_gain != 0.0:
+                x = x + p.ff_gain * self.tau_ff[i]
             tau[i] = clamp_torque(x, qd[i], lim, p.tau_max_backdrive)
         return ZmpComOutput(
             tau_cmd=tuple(tau),

@@ -13,6 +13,7 @@
       <SourceFile name="pd_trajectory_core.c"/>
       <SourceFile name="zmp_com_vars.c"/>
       <SourceFile name="zmp_com_core.c"/>
+      <SourceFile name="zmp_com_ff.c"/>
       <SourceFile name="zmp_com_params.c"/>
       <SourceFile name="zmp_com_plan.c"/>
       <SourceFile name="zmp_com_ik.c"/>

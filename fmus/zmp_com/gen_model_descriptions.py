@@ -1,6 +1,6 @@
 """Write the model and build descriptions of the zmp_com FMU from controller/zmp_com.py.
 
-The zmp_com FMU has 39 inputs, 57 outputs and 46 parameters; their names, value
+The zmp_com FMU has 39 inputs, 57 outputs and 59 parameters; their names, value
 references, units, start values, ranges and descriptions live once, in the Python reference
 (``INPUTS``, ``OUTPUTS``, ``ZmpComParams`` field metadata), and this script writes the four
 XML files of fmus/zmp_com/ from them (FMI 2.0 and 3.0 model descriptions, build
@@ -31,6 +31,7 @@ SOURCES_C = (
     "pd_trajectory_core.c",
     "zmp_com_vars.c",
     "zmp_com_core.c",
+    "zmp_com_ff.c",
     "zmp_com_params.c",
     "zmp_com_plan.c",
     "zmp_com_ik.c",
@@ -41,6 +42,7 @@ UNITS = {
     "rad/s": 's="-1" rad="1"',
     "N*m": 'kg="1" m="2" s="-2"',
     "m": 'm="1"',
+    "kg": 'kg="1"',
     "s": 's="1"',
     "1/s": 's="-1"',
     "1/s2": 's="-2"',

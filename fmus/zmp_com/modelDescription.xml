@@ -27,6 +27,7 @@
       <File name="pd_trajectory_core.c"/>
       <File name="zmp_com_vars.c"/>
       <File name="zmp_com_core.c"/>
+      <File name="zmp_com_ff.c"/>
       <File name="zmp_com_params.c"/>
       <File name="zmp_com_plan.c"/>
       <File name="zmp_com_ik.c"/>
@@ -39,6 +40,7 @@
     <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
     <Unit name="N*m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="kg"><BaseUnit kg="1"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
     <Unit name="1/s"><BaseUnit s="-1"/></Unit>
     <Unit name="1/s2"><BaseUnit s="-2"/></Unit>
@@ -468,6 +470,45 @@
     </ScalarVariable>
     <ScalarVariable name="tau_max_backdrive" valueReference="236" causality="parameter" variability="tunable" description="|tau_cmd| limit while back-driving (pd_trajectory semantics); 0 = off">
       <Real unit="N*m" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_gain" valueReference="238" causality="parameter" variability="tunable" description="gain of the static feedforward: per joint the torque that holds the planned leg posture under the links' weight and the planned support load (0 = off)">
+      <Real start="0.0" min="0.0" max="2.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_total_mass_kg" valueReference="239" causality="parameter" variability="fixed" description="mass the feet carry (wearer + exoskeleton, estimate)">
+      <Real unit="kg" start="150.7" min="0.0" max="1000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_thigh_kg" valueReference="240" causality="parameter" variability="fixed" description="thigh link + thigh (estimate)">
+      <Real unit="kg" start="14.6" min="0.0" max="1000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_shank_kg" valueReference="241" causality="parameter" variability="fixed" description="shank link + shank (estimate)">
+      <Real unit="kg" start="9.069" min="0.0" max="1000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_ankle_kg" valueReference="242" causality="parameter" variability="fixed" description="ankle mechanism (estimate)">
+      <Real unit="kg" start="4.0" min="0.0" max="1000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_foot_kg" valueReference="243" causality="parameter" variability="fixed" description="foot plates + foot (estimate)">
+      <Real unit="kg" start="6.957" min="0.0" max="1000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_thigh_com" valueReference="244" causality="parameter" variability="fixed" description="thigh COM below the hip / thigh length (estimate)">
+      <Real start="0.45" min="0.0" max="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_shank_com" valueReference="245" causality="parameter" variability="fixed" description="shank COM below the knee / shank length (estimate)">
+      <Real start="0.43" min="0.0" max="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_foot_com_x_m" valueReference="246" causality="parameter" variability="fixed" description="foot COM ahead of the ankle (the sole centre)">
+      <Real unit="m" start="0.019" min="-0.5" max="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_foot_com_z_m" valueReference="247" causality="parameter" variability="fixed" description="foot COM above the ankle (negative: below)">
+      <Real unit="m" start="-0.096" min="-0.5" max="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_cop_x_min_m" valueReference="248" causality="parameter" variability="fixed" description="single support: the planned ZMP is clamped into the sole x -12.6..16.4 cm (REFERENCE.md) less 1 cm, rear limit relative to the ankle">
+      <Real unit="m" start="-0.116" min="-0.5" max="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_cop_x_max_m" valueReference="249" causality="parameter" variability="fixed" description="front limit of that clamp relative to the ankle">
+      <Real unit="m" start="0.154" min="-0.5" max="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_cop_half_width_m" valueReference="250" causality="parameter" variability="fixed" description="lateral limit of that clamp (half the 13 cm foot less 1 cm, REFERENCE.md)">
+      <Real unit="m" start="0.055" min="0.0" max="0.5"/>
     </ScalarVariable>
   </ModelVariables>
 

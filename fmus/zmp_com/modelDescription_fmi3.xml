@@ -34,6 +34,7 @@
     <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
     <Unit name="N*m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="kg"><BaseUnit kg="1"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
     <Unit name="1/s"><BaseUnit s="-1"/></Unit>
     <Unit name="1/s2"><BaseUnit s="-2"/></Unit>
@@ -189,6 +190,19 @@
     <Float64 name="tau_max_knee" valueReference="234" causality="parameter" variability="tunable" unit="N*m" start="120.0" min="0.0" description="knee |tau_cmd| limit (estimate)"/>
     <Float64 name="tau_max_ankle" valueReference="235" causality="parameter" variability="tunable" unit="N*m" start="120.0" min="0.0" description="ankle |tau_cmd| limit (estimate)"/>
     <Float64 name="tau_max_backdrive" valueReference="236" causality="parameter" variability="tunable" unit="N*m" start="0.0" min="0.0" description="|tau_cmd| limit while back-driving (pd_trajectory semantics); 0 = off"/>
+    <Float64 name="ff_gain" valueReference="238" causality="parameter" variability="tunable" start="0.0" min="0.0" max="2.0" description="gain of the static feedforward: per joint the torque that holds the planned leg posture under the links' weight and the planned support load (0 = off)"/>
+    <Float64 name="ff_total_mass_kg" valueReference="239" causality="parameter" variability="fixed" unit="kg" start="150.7" min="0.0" max="1000.0" description="mass the feet carry (wearer + exoskeleton, estimate)"/>
+    <Float64 name="ff_thigh_kg" valueReference="240" causality="parameter" variability="fixed" unit="kg" start="14.6" min="0.0" max="1000.0" description="thigh link + thigh (estimate)"/>
+    <Float64 name="ff_shank_kg" valueReference="241" causality="parameter" variability="fixed" unit="kg" start="9.069" min="0.0" max="1000.0" description="shank link + shank (estimate)"/>
+    <Float64 name="ff_ankle_kg" valueReference="242" causality="parameter" variability="fixed" unit="kg" start="4.0" min="0.0" max="1000.0" description="ankle mechanism (estimate)"/>
+    <Float64 name="ff_foot_kg" valueReference="243" causality="parameter" variability="fixed" unit="kg" start="6.957" min="0.0" max="1000.0" description="foot plates + foot (estimate)"/>
+    <Float64 name="ff_thigh_com" valueReference="244" causality="parameter" variability="fixed" start="0.45" min="0.0" max="1.0" description="thigh COM below the hip / thigh length (estimate)"/>
+    <Float64 name="ff_shank_com" valueReference="245" causality="parameter" variability="fixed" start="0.43" min="0.0" max="1.0" description="shank COM below the knee / shank length (estimate)"/>
+    <Float64 name="ff_foot_com_x_m" valueReference="246" causality="parameter" variability="fixed" unit="m" start="0.019" min="-0.5" max="0.5" description="foot COM ahead of the ankle (the sole centre)"/>
+    <Float64 name="ff_foot_com_z_m" valueReference="247" causality="parameter" variability="fixed" unit="m" start="-0.096" min="-0.5" max="0.5" description="foot COM above the ankle (negative: below)"/>
+    <Float64 name="ff_cop_x_min_m" valueReference="248" causality="parameter" variability="fixed" unit="m" start="-0.116" min="-0.5" max="0.5" description="single support: the planned ZMP is clamped into the sole x -12.6..16.4 cm (REFERENCE.md) less 1 cm, rear limit relative to the ankle"/>
+    <Float64 name="ff_cop_x_max_m" valueReference="249" causality="parameter" variability="fixed" unit="m" start="0.154" min="-0.5" max="0.5" description="front limit of that clamp relative to the ankle"/>
+    <Float64 name="ff_cop_half_width_m" valueReference="250" causality="parameter" variability="fixed" unit="m" start="0.055" min="0.0" max="0.5" description="lateral limit of that clamp (half the 13 cm foot less 1 cm, REFERENCE.md)"/>
   </ModelVariables>
 
   <ModelStructure>

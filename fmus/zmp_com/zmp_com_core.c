@@ -6,6 +6,7 @@
  */
 #include "zmp_com_core.h"
 #include "torque_limit.h"
+#include "zmp_com_ff.h"
 #include "zmp_com_ik.h"
 #include "zmp_com_preview.h"
 
@@ -72,6 +73,7 @@ void zc_reset_state(const ZcParams *p, ZcState *s)
     for (i = 0; i < ZC_N_JOINTS; i++) {
         s->last.q_ref[i] = 0.0;
         s->last.qd_ref[i] = 0.0;
+        s->tau_ff[i] = 0.0;
     }
 }
 
@@ -263,6 +265,16 @@ static void sample(const ZcParams *p, ZcState *s, long long k, const ZcInputs *i
         o->ankle_y[i] = ankle[2 + i];
         o->ankle_z[i] = ankle[4 + i];
     }
+    if (p->ff_gain != 0.0) { /* static feedforward for the posture and load of sample k */
+        double f[2], cops[4];
+        zc_support_load(p, px, py, &ankle[0], &ankle[2], support, f, cops);
+        for (i = 0; i < ZC_N_LEGS; i++) {
+            const double side = i == 0 ? 1.0 : -1.0;
+            const double hx = pelvis[0], hy = pelvis[1] + zc_leg_y(p, i);
+            const double cop[3] = {cops[2 * i] - hx, cops[2 * i + 1] - hy, fz[i] - pelvis[2]};
+            zc_static_leg_torques(p, &q_now[6 * i], side, f[i], cop, &s->tau_ff[6 * i]);
+        }
+    }
 
     /* preview servo: jerk, then the cart-table update */
     for (j = 1; j <= n; j++) {
@@ -327,6 +339,7 @@ void zc_evaluate(const ZcParams *p, ZcState *s, double t, const ZcInputs *in, Zc
             lim = p->tau_max_ankle;
         }
         x = kp * (s->last.q_ref[i] - in->q[i]) + kd * (s->last.qd_ref[i] - in->qd[i]);
+        if (p->ff_gain != 0.0) x = x + p->ff_gain * s->tau_ff[i];
         out->tau_cmd[i] = tl_clamp_torque(x, in->qd[i], lim, p->tau_max_backdrive);
     }
 }

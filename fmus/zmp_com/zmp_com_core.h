@@ -81,6 +81,7 @@ typedef struct {
     int head;
     /* outputs of the last sample (the torque is recomputed at every call) */
     ZcOutputs last;
+    double tau_ff[ZC_N_JOINTS]; /* static feedforward of the last sample (ff_gain > 0) */
 } ZcState;
 
 /* Preview gains for the current parameters, computed only if the key changed. */

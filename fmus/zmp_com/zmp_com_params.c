@@ -53,6 +53,19 @@ void zc_default_params(ZcParams *p)
     p->tau_max_knee = 120.0;
     p->tau_max_ankle = 120.0;
     p->tau_max_backdrive = 0.0;
+    p->ff_gain = 0.0;
+    p->ff_total_mass_kg = 150.7;
+    p->ff_thigh_kg = 14.6;
+    p->ff_shank_kg = 9.069;
+    p->ff_ankle_kg = 4.0;
+    p->ff_foot_kg = 6.957;
+    p->ff_thigh_com = 0.45;
+    p->ff_shank_com = 0.43;
+    p->ff_foot_com_x_m = 0.019;
+    p->ff_foot_com_z_m = -0.096;
+    p->ff_cop_x_min_m = -0.116;
+    p->ff_cop_x_max_m = 0.154;
+    p->ff_cop_half_width_m = 0.055;
 }
 
 long long zc_n_samples(double duration_s) { return (long long)floor(duration_s / ZC_T_S + 0.5); }
@@ -122,5 +135,25 @@ const char *zc_check_params(const ZcParams *p)
     if (!nonneg(p->tau_max_knee)) return "tau_max_knee must be finite and >= 0";
     if (!nonneg(p->tau_max_ankle)) return "tau_max_ankle must be finite and >= 0";
     if (!nonneg(p->tau_max_backdrive)) return "tau_max_backdrive must be finite and >= 0";
+    if (!in_range(p->ff_gain, 0.0, 2.0)) return "ff_gain must be finite and in [0, 2]";
+    if (!in_range(p->ff_total_mass_kg, 0.0, 1e3))
+        return "ff_total_mass_kg must be finite and in [0, 1000]";
+    if (!in_range(p->ff_thigh_kg, 0.0, 1e3)) return "ff_thigh_kg must be finite and in [0, 1000]";
+    if (!in_range(p->ff_shank_kg, 0.0, 1e3)) return "ff_shank_kg must be finite and in [0, 1000]";
+    if (!in_range(p->ff_ankle_kg, 0.0, 1e3)) return "ff_ankle_kg must be finite and in [0, 1000]";
+    if (!in_range(p->ff_foot_kg, 0.0, 1e3)) return "ff_foot_kg must be finite and in [0, 1000]";
+    if (!in_range(p->ff_thigh_com, 0.0, 1.0)) return "ff_thigh_com must be finite and in [0, 1]";
+    if (!in_range(p->ff_shank_com, 0.0, 1.0)) return "ff_shank_com must be finite and in [0, 1]";
+    if (!in_range(p->ff_foot_com_x_m, -0.5, 0.5))
+        return "ff_foot_com_x_m must be finite and in [-0.5, 0.5]";
+    if (!in_range(p->ff_foot_com_z_m, -0.5, 0.5))
+        return "ff_foot_com_z_m must be finite and in [-0.5, 0.5]";
+    if (!in_range(p->ff_cop_x_min_m, -0.5, 0.5))
+        return "ff_cop_x_min_m must be finite and in [-0.5, 0.5]";
+    if (!in_range(p->ff_cop_x_max_m, -0.5, 0.5))
+        return "ff_cop_x_max_m must be finite and in [-0.5, 0.5]";
+    if (!in_range(p->ff_cop_half_width_m, 0.0, 0.5))
+        return "ff_cop_half_width_m must be finite and in [0, 0.5]";
+    if (!(p->ff_cop_x_min_m < p->ff_cop_x_max_m)) return "ff_cop_x_min_m must be < ff_cop_x_max_m";
     return NULL;
 }

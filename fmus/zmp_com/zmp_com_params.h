@@ -54,6 +54,13 @@ typedef struct {
     double kp_hip, kd_hip, kp_knee, kd_knee, kp_ankle, kd_ankle;
     double tau_max_hip, tau_max_knee, tau_max_ankle; /* [N*m] */
     double tau_max_backdrive;                        /* [N*m], 0 = off */
+    /* static feedforward (zmp_com_ff.[ch]); ff_gain tunable, 0 = off */
+    double ff_gain;
+    double ff_total_mass_kg;  /* mass the feet carry [kg] */
+    double ff_thigh_kg, ff_shank_kg, ff_ankle_kg, ff_foot_kg; /* per leg [kg] */
+    double ff_thigh_com, ff_shank_com;                        /* COM / link length */
+    double ff_foot_com_x_m, ff_foot_com_z_m;                  /* foot COM from the ankle [m] */
+    double ff_cop_x_min_m, ff_cop_x_max_m, ff_cop_half_width_m; /* single-support COP clamp */
 } ZcParams;
 
 /* Start values of the parameters (= the model description start values). */

@@ -115,6 +115,19 @@ static const FmuVarDef FLOAT_VARS[] = {
     VAR(235, p.tau_max_ankle, K_PARAM_TUNABLE),
     VAR(236, p.tau_max_backdrive, K_PARAM_TUNABLE),
     VAR(237, p.leg_mass_fraction, K_PARAM_FIXED),
+    VAR(238, p.ff_gain, K_PARAM_TUNABLE),
+    VAR(239, p.ff_total_mass_kg, K_PARAM_FIXED),
+    VAR(240, p.ff_thigh_kg, K_PARAM_FIXED),
+    VAR(241, p.ff_shank_kg, K_PARAM_FIXED),
+    VAR(242, p.ff_ankle_kg, K_PARAM_FIXED),
+    VAR(243, p.ff_foot_kg, K_PARAM_FIXED),
+    VAR(244, p.ff_thigh_com, K_PARAM_FIXED),
+    VAR(245, p.ff_shank_com, K_PARAM_FIXED),
+    VAR(246, p.ff_foot_com_x_m, K_PARAM_FIXED),
+    VAR(247, p.ff_foot_com_z_m, K_PARAM_FIXED),
+    VAR(248, p.ff_cop_x_min_m, K_PARAM_FIXED),
+    VAR(249, p.ff_cop_x_max_m, K_PARAM_FIXED),
+    VAR(250, p.ff_cop_half_width_m, K_PARAM_FIXED),
 };
 #undef VAR
 

@@ -218,15 +218,18 @@ BIT_PARAMS = dict(
 )
 
 
-def test_both_builds_equal_python_reference_bit_for_bit(fmu2, fmu3, tmp_path):
+@pytest.mark.parametrize("ff_gain", [0.0, 0.9])
+def test_both_builds_equal_python_reference_bit_for_bit(fmu2, fmu3, tmp_path, ff_gain):
     # 5.5 s: walk from t0 with ZMP disturbances, stop request at 1.5 s (plan shortened),
     # 2 ms communication steps for 0.5 s, standing tilt (tunable CoM offsets), squat with
-    # an early stop request, tunable kx0 and com_modification off, second walk.
+    # an early stop request, tunable kx0 and com_modification off, second walk; without and
+    # with the static feedforward (tunable: its gain changes at 4 s).
     slaves = [Slave(fmu2, tmp_path, "b2"), Slave(fmu3, tmp_path, "b3")]
-    ref = ZmpCom(ZmpComParams(**BIT_PARAMS))
+    params = {**BIT_PARAMS, "ff_gain": ff_gain}
+    ref = ZmpCom(ZmpComParams(**params))
     q, qd = [0.0] * 12, [0.0] * 12
     for s in slaves:
-        s.init(BIT_PARAMS, _u(q, qd), MODE_WALK)
+        s.init(params, _u(q, qd), MODE_WALK)
     exp = ref.step(0.0, q, qd, None, 0.0, 0.0, MODE_WALK)  # exitInitializationMode
     worst = 0.0
     seen = {"state": set(), "tau_clamped": False, "backdrive": False, "steps": 0.0, "dcom": 0.0}
@@ -243,7 +246,7 @@ def test_both_builds_equal_python_reference_bit_for_bit(fmu2, fmu3, tmp_path):
         if t_ms == 3200:
             tunable = {"com_offset_x_m": 0.03, "com_offset_y_m": -0.02}
         elif t_ms == 4000:
-            tunable = {"kx0": -4.5, "kp_hip": 700.0}
+            tunable = {"kx0": -4.5, "kp_hip": 700.0, **({"ff_gain": 1.1} if ff_gain else {})}
         elif t_ms == 4400:
             tunable = {"com_modification": 0}
         if tunable:
@@ -265,6 +268,7 @@ def test_both_builds_equal_python_reference_bit_for_bit(fmu2, fmu3, tmp_path):
         seen["backdrive"] |= any(abs(x) == 10.0 for x in exp.tau_cmd)
         seen["steps"] = max(seen["steps"], exp.step_count)
         seen["dcom"] = max(seen["dcom"], abs(exp.dcom_x), abs(exp.dcom_y))
+        seen["ff"] = max(seen.get("ff", 0.0), *(abs(x) for x in ref.tau_ff))
         # joints: first-order lag towards the reference (deterministic test plant)
         for i in range(12):
             qn = q[i] + 0.3 * (exp.q_ref[i] - q[i])
@@ -278,6 +282,7 @@ def test_both_builds_equal_python_reference_bit_for_bit(fmu2, fmu3, tmp_path):
     assert seen["tau_clamped"] and seen["backdrive"]  # both torque limits were active
     assert seen["steps"] == 4.0 and seen["dcom"] > 1e-3
     assert exp.gait_state == 1.0 and exp.ik_clamped == 0.0
+    assert (seen["ff"] > 50.0) == (ff_gain > 0.0)  # the feedforward was in the torques
 
 
 @pytest.mark.parametrize("which", ["fmu2", "fmu3"])
@@ -666,6 +671,9 @@ def test_runs_in_fmpy_simulate_fmu(which, request):
         ("kd_ankle", -1.0, "kd_ankle must be finite and >= 0"),
         ("squat_period_s", 0.0, "squat_period_s must be finite and in [0.01, 600]"),
         ("leg_mass_fraction", 0.4, "leg_mass_fraction must be finite and in [0, 0.3]"),
+        ("ff_gain", 3.0, "ff_gain must be finite and in [0, 2]"),
+        ("ff_foot_kg", -1.0, "ff_foot_kg must be finite and in [0, 1000]"),
+        ("ff_cop_x_min_m", 0.2, "ff_cop_x_min_m must be < ff_cop_x_max_m"),
     ],
 )
 def test_bad_parameter_is_rejected_naming_it(fmu3, tmp_path, name, value, message):
@@ -701,3 +709,73 @@ def test_bad_values_rejected_by_the_fmi2_build(fmu2, tmp_path, kind, name, value
     s.s.freeInstance()
     with pytest.raises(ValueError, match="mode = 3 is invalid"):
         ZmpCom().step(0.0, [0.0] * 12, [0.0] * 12, None, 0.0, 0.0, 3)
+
+
+def _leg_potential_and_cop(q6, side, p, cop_foot):
+    """Gravity potential of one leg's links and the position of a point fixed in the foot
+    (an independent numpy forward kinematics in the module's conventions)."""
+
+    def rot(axis, a):
+        c, s = math.cos(a), math.sin(a)
+        if axis == "x":
+            return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+        if axis == "y":
+            return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+    haa, hfe, hee, kfe, aie, adp = q6
+    rt = rot("z", side * hee) @ rot("x", side * haa) @ rot("y", -hfe)
+    rs = rt @ rot("y", kfe)
+    rf = rs @ rot("y", -adp) @ rot("x", side * aie)
+    knee = rt @ [0.0, 0.0, -p.thigh_length_m]
+    ankle = knee + rs @ [0.0, 0.0, -p.shank_length_m]
+    coms = (
+        (p.ff_thigh_kg, rt @ [0.0, 0.0, -p.ff_thigh_com * p.thigh_length_m]),
+        (p.ff_shank_kg, knee + rs @ [0.0, 0.0, -p.ff_shank_com * p.shank_length_m]),
+        (p.ff_ankle_kg, ankle),
+        (p.ff_foot_kg, ankle + rf @ [p.ff_foot_com_x_m, 0.0, p.ff_foot_com_z_m]),
+    )
+    v = sum(m * zmp_com.G * c[2] for m, c in coms)
+    return v, ankle + rf @ cop_foot, ankle, rf
+
+
+@pytest.mark.parametrize("f_z", [0.0, 900.0])
+def test_static_feedforward_is_the_virtual_work_balance(f_z):
+    # holding torques tau = dV/dq - F . d r_cop/dq (virtual work: gravity potential V of
+    # the links, the ground reaction F = (0, 0, f_z) at a point fixed in the sole), by
+    # central differences of an independent forward kinematics, for a bent, rolled and
+    # yawed posture of each leg
+    p = ZmpComParams()
+    for side, q6 in (
+        (1.0, (0.12, 0.45, 0.08, 0.7, -0.05, 0.3)),
+        (-1.0, (-0.2, -0.3, 0.1, 0.4, 0.1, -0.2)),
+    ):
+        _, _, ankle, rf = _leg_potential_and_cop(q6, side, p, np.zeros(3))
+        cop_foot = np.array([0.05, -0.02 * side, -p.ankle_height_m])  # on the sole
+        cop = ankle + rf @ cop_foot
+        tau = zmp_com.static_leg_torques(q6, side, p, f_z, tuple(cop))
+        for j in range(6):
+            d = 1e-6
+            qa, qb = list(q6), list(q6)
+            qa[j] += d
+            qb[j] -= d
+            va, ra, _, _ = _leg_potential_and_cop(qa, side, p, cop_foot)
+            vb, rb, _, _ = _leg_potential_and_cop(qb, side, p, cop_foot)
+            expect = (va - vb) / (2 * d) - f_z * (ra[2] - rb[2]) / (2 * d)
+            assert tau[j] == pytest.approx(expect, abs=1e-5 * (1.0 + f_z)), (side, j)
+
+
+def test_support_load_splits_by_the_planned_zmp_and_clamps_into_the_stance_sole():
+    p = ZmpComParams()
+    w = p.ff_total_mass_kg * zmp_com.G
+    so = {"ankle_x": (0.1, -0.02), "ankle_y": (0.19, -0.19), "support": 0.0}
+    c0, c1 = 0.1 + p.sole_offset_x_m, -0.02 + p.sole_offset_x_m
+    # double support: a quarter of the way from the right sole centre to the left one
+    f, cops = zmp_com.support_load(p, {**so, "zmp_plan_x": c1 + 0.25 * (c0 - c1),
+                                       "zmp_plan_y": -0.19 + 0.25 * 0.38})  # fmt: skip
+    assert f[0] == pytest.approx(0.25 * w) and f[0] + f[1] == pytest.approx(w)
+    assert cops == ((c0, 0.19), (c1, -0.19))
+    # left stance, planned ZMP beyond the sole's front: clamped
+    f, cops = zmp_com.support_load(p, {**so, "support": 1.0, "zmp_plan_x": 0.5, "zmp_plan_y": 0.2})
+    assert f == (w, 0.0)
+    assert cops[0] == (0.1 + p.ff_cop_x_max_m, 0.2) and cops[1] == (c1, -0.19)
