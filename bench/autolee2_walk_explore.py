@@ -274,6 +274,10 @@ def main() -> None:
     ap.add_argument("--step-height", type=float, default=0.05)
     ap.add_argument("--com-mod", type=int, default=1)
     ap.add_argument("--z-com", type=float, default=0.883)
+    ap.add_argument("--zmp-frame", choices=("world", "foot"), default="world",
+                    help="foot: the measured ZMP from the feet's CoPs relative to each foot, "
+                    "at the planned foot positions (re-anchored)")
+    ap.add_argument("--pelvis-offset-x", type=float, default=-0.0125)
     ap.add_argument("--save", default=None, help="npz of the time series")
     args = ap.parse_args()
     gains = {f"{k}_{g}": v for g in ("hip", "knee", "ankle")
@@ -281,14 +285,14 @@ def main() -> None:
     geo = dict(hip_half_width_m=args.half_width, pelvis_height_m=args.pelvis_height)
     params = ZmpComParams(
         n_steps=args.steps, t_single_s=args.t_single, t_double_s=args.t_double,
-        t_transfer_s=args.t_transfer, pelvis_offset_x_m=-0.0125,
+        t_transfer_s=args.t_transfer, pelvis_offset_x_m=args.pelvis_offset_x,
         leg_mass_fraction=args.leg_mass_fraction, step_height_m=args.step_height,
         com_modification=args.com_mod, z_com_m=args.z_com, **geo, **gains,
     )  # fmt: skip
     sc = load_scenario(PROJECT_ROOT / "scenarios" / "autolee2_squat.yaml")
     sc = sc.model_copy(
         update={"controller": sc.controller.model_copy(update={"parameters": {
-            "pelvis_offset_x_m": -0.0125, "leg_mass_fraction": args.leg_mass_fraction,
+            "pelvis_offset_x_m": args.pelvis_offset_x, "leg_mass_fraction": args.leg_mass_fraction,
             **geo}})}
     )  # fmt: skip
     dev = DEVICES["autolee2"]
@@ -303,13 +307,26 @@ def main() -> None:
     n = int(duration / H)
     tau = np.zeros((n, 12))
     ff = np.zeros((n, 12))
-    rec = np.zeros((n, 10))  # margin, zmp - plan (x, y), com z, steps, t, fz l, fz r, support
+    rec = np.zeros((n, 15))  # margin, zmp - plan (x, y), com z, steps, t, fz l, fz r, support
     y = m.y
     t0 = time.perf_counter()
     fell = False
+    ctrl_q = []
     for k in range(n):
         t = k * H
-        tq = ctrl.step(t, np.asarray(y[:12]), np.asarray(y[12:24]), y, y[30], y[31], MODE_WALK)
+        zx, zy = y[30], y[31]
+        if args.zmp_frame == "foot" and ctrl.sample_out is not None and y[32] > 1.0:
+            # the ZMP as the foot F/T sensors measure it (each foot's CoP relative to the
+            # foot), placed at the controller's planned foot positions
+            pso = ctrl.sample_out
+            zx = zy = 0.0
+            for leg in range(2):
+                fx_act = 0.5 * (y[36 + 4 * leg] + y[37 + 4 * leg]) - al.FOOT_COM_X_M
+                fy_act = 0.5 * (y[38 + 4 * leg] + y[39 + 4 * leg])
+                w = y[24 + leg] / y[32]
+                zx += w * (y[26 + 2 * leg] - fx_act + pso["ankle_x"][leg])
+                zy += w * (y[27 + 2 * leg] - fy_act + pso["ankle_y"][leg])
+        tq = ctrl.step(t, np.asarray(y[:12]), np.asarray(y[12:24]), y, zx, zy, MODE_WALK)
         so = ctrl.sample_out
         m.u[:12] = [float(v) for v in tq]
         try:
@@ -320,9 +337,14 @@ def main() -> None:
             n = k
             break
         tau[k] = tq
+        ctrl_q.append(y[:12])
         ff[k] = ctrl.tau_ff
-        rec[k] = (y[46], y[30] - so["zmp_plan_x"], y[31] - so["zmp_plan_y"], y[35],
-                  so["step_count"], t, y[24], y[25], so["support"], y[33])  # fmt: skip
+        rec[k] = (y[46], zx - so["zmp_plan_x"], zy - so["zmp_plan_y"], y[35],
+                  so["step_count"], t, y[24], y[25], so["support"], y[33], y[47],
+                  0.5 * (y[36] + y[37]) - so["ankle_x"][0] - al.FOOT_COM_X_M,
+                  0.5 * (y[38] + y[39]) - so["ankle_y"][0],
+                  0.5 * (y[40] + y[41]) - so["ankle_x"][1] - al.FOOT_COM_X_M,
+                  0.5 * (y[42] + y[43]) - so["ankle_y"][1])  # fmt: skip
         if y[35] < 0.5:
             fell = True
             n = k + 1
@@ -349,6 +371,13 @@ def main() -> None:
     print(f"ZMP - planned ZMP: x mean {1e3 * ex.mean():.1f} max {1e3 * ex.max():.1f} mm, "
           f"y mean {1e3 * ey.mean():.1f} max {1e3 * ey.max():.1f} mm")  # fmt: skip
     mg = rec[keep, 0]
+    qa = np.asarray(ctrl_q)
+    print("joint angle range [deg] over the run (ROM: HAA -30..60 HFE -25..125 HEE -30..60 "
+          "KFE 0..130 AIE -35..15 ADP -50..30):")
+    print("  " + " ".join(f"{nm}:{np.degrees(qa[:, i].min()):.0f}..{np.degrees(qa[:, i].max()):.0f}"
+                          for i, nm in enumerate(names)))  # fmt: skip
+    print(f"least ROM margin {np.degrees(rec[:, 10].min()):.1f} deg (negative: on an end stop, "
+          f"{100 * (rec[:, 10] < 0).mean():.2f} % of samples)")
     print(f"least ZMP margin {1e3 * mg.min():.1f} mm; p1 {1e3 * np.percentile(mg, 1):.1f} mm; "
           f"share of samples < 10 mm {100 * (mg < 0.01).mean():.2f} %")  # fmt: skip
 
