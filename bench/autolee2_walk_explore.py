@@ -37,6 +37,19 @@ from mechanics import autolee2 as al
 
 H = 1e-3
 DRIVE_LIM = (197.0, 190.0, 160.0)  # hip class, knee (HSG40 class), ankle (HSG32 class)
+# continuous ratings at the joint (electrical/parts/autolee2_electrical.yaml header):
+# SMP8024 + HSG40 78 N*m (HAA, HFE, KFE), HEE (EC 60 flat + HSG20) ~40 (0.401 N*m x 100),
+# NBL9040 + HSG32 70 N*m (AIE, ADP)
+CONT_LIM = (78.0, 78.0, 40.0, 78.0, 70.0, 70.0)
+
+
+def longest_above(a, lim):
+    """Longest stretch [s] with |tau| above lim (the peak-current time of the drive)."""
+    best = run = 0
+    for v in a > lim:
+        run = run + 1 if v else 0
+        best = max(best, run)
+    return best * H
 
 
 def _rx(a):
@@ -249,6 +262,36 @@ class ZmpComX(ZmpCom):
         return np.clip(x, -self.lim, self.lim)
 
 
+def patch_foot_width(w_foot: float) -> None:
+    """Feet at y = +-w_foot while the hips stay at +-hip_half_width_m: zmp_com's leg_y
+    (reference ZMP, foot targets) gives the foot, the IK puts the hips at the hip width
+    (patched into the module: the device's initial posture uses it too)."""
+    import controller.zmp_com as zc
+
+    hip_y = zc.leg_y
+
+    def foot_y(p, leg):
+        return w_foot if leg == 0 else -w_foot
+
+    def _ik(self, pelvis, fx, fz, q):
+        p = self.params
+        clamped = False
+        ank = [0.0] * 6
+        for leg in range(2):
+            ax, ay, az = fx[leg], foot_y(p, leg), fz[leg] + p.ankle_height_m
+            hx, hy, hz = pelvis[0], pelvis[1] + hip_y(p, leg), pelvis[2]
+            side = 1.0 if leg == 0 else -1.0
+            q6, out = zc.leg_ik(hx - ax, hy - ay, hz - az, side, p.thigh_length_m,
+                                p.shank_length_m)  # fmt: skip
+            q[6 * leg : 6 * leg + 6] = q6
+            clamped = clamped or out
+            ank[leg], ank[2 + leg], ank[4 + leg] = ax, ay, az
+        return clamped, ank
+
+    zc.leg_y = foot_y
+    zc.ZmpCom._ik = _ik
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=6)
@@ -270,6 +313,8 @@ def main() -> None:
     ap.add_argument("--t-double", type=float, default=1.5)
     ap.add_argument("--t-transfer", type=float, default=2.0)
     ap.add_argument("--half-width", type=float, default=0.1915)
+    ap.add_argument("--foot-half-width", type=float, default=None,
+                    help="feet at +-this, hips stay at +-half-width (controller only)")
     ap.add_argument("--pelvis-height", type=float, default=0.95)
     ap.add_argument("--step-height", type=float, default=0.05)
     ap.add_argument("--com-mod", type=int, default=1)
@@ -295,6 +340,8 @@ def main() -> None:
             "pelvis_offset_x_m": args.pelvis_offset_x, "leg_mass_fraction": args.leg_mass_fraction,
             **geo}})}
     )  # fmt: skip
+    if args.foot_half_width is not None:
+        patch_foot_width(args.foot_half_width)
     dev = DEVICES["autolee2"]
     if abs(args.half_width - al.HIP_HALF_WIDTH_M) > 1e-12:
         al.HIP_HALF_WIDTH_M = args.half_width  # the model's hip width follows (exploration)
@@ -361,12 +408,13 @@ def main() -> None:
           f"{duration:.1f} s planned, wall {wall:.1f} s; IK clamped {ctrl.ik_clamped:.0f} samples")  # fmt: skip
     names = [f"{j}_{s}" for s in "lr" for j in JOINT_NAMES]
     a = np.abs(tau)
-    print(f"{'joint':8s} {'max':>7s} {'p99.9':>7s} {'p99.5':>7s} {'>drive%':>7s} {'ffmax':>6s}")
+    print(f"{'joint':8s} {'max':>7s} {'p99.9':>7s} {'p99.5':>7s} {'>drive%':>7s} {'ffmax':>6s} {'rms':>6s} {'>lim1s':>6s}")
     for i, name in enumerate(names):
         lim = DRIVE_LIM[0 if i % 6 <= 2 else (1 if i % 6 == 3 else 2)]
         print(f"{name:8s} {a[:, i].max():7.0f} {np.percentile(a[:, i], 99.9):7.0f} "
               f"{np.percentile(a[:, i], 99.5):7.0f} {100 * (a[:, i] > lim).mean():7.2f} "
-              f"{np.abs(ff[:, i]).max():6.0f}")  # fmt: skip
+              f"{np.abs(ff[:, i]).max():6.0f} {np.sqrt(np.mean(tau[:, i] ** 2)):6.0f} "
+              f"{longest_above(a[:, i], CONT_LIM[i % 6]):6.2f}")  # fmt: skip
     ex, ey = np.abs(rec[keep, 1]), np.abs(rec[keep, 2])
     print(f"ZMP - planned ZMP: x mean {1e3 * ex.mean():.1f} max {1e3 * ex.max():.1f} mm, "
           f"y mean {1e3 * ey.mean():.1f} max {1e3 * ey.max():.1f} mm")  # fmt: skip
