@@ -19,7 +19,23 @@ Additions to the zmp_com joint PD (all off by default = the demand bench):
 - ``--blend``: stance / swing gains per leg blended by the leg's load share (planned or
   measured normal force): a swing (unloaded) leg's gains scaled by ``--swing-scale``.
 - ``--tau-lim hip,knee,ankle``: the drives' limits on the total torque.
-Reported as the demand bench, plus the share of samples above the drive limits.
+- ``--zmp-frame foot``: the measured ZMP as the foot F/T sensors give it (each foot's CoP
+  relative to the foot, placed at the controller's planned foot position), so a foot that
+  landed off its planned place does not read as a ZMP error (re-anchoring).
+- ``--pelvis-height``, ``--half-width`` (hips and feet, controller AND model: a hardware
+  change), ``--foot-half-width`` (feet inward of the hips, controller only), gait times,
+  ``--wearer-mass``.
+Reported as the demand bench, plus the share of samples above the drive limits, RMS, the
+longest stretch above the continuous rating and the drive's I^2 t state (25 A / 50 A class).
+
+Best found (2026-12-13, issue 8; docs/decisions.md "AutoLEE-II walk exploration"):
+
+    --steps 20 --ff plan --zmp-frame foot --kp 8000 --kd 80 --pelvis-height 0.95
+    --half-width 0.10 --t-double 0.5 --t-transfer 1.0 --tau-lim 197,190,160
+
+20 steps walked, least ZMP margin 39.4 mm, |tau| max HAA 181, HFE 49, HEE 23, KFE 130,
+AIE 26, ADP 111 N m -- with the model's hip half width 0.10 m instead of 0.1915 (at 0.1915
+the single-support HAA needs ~345 N m statically and the stance AIE rides its 15 deg ROM).
 """
 
 from __future__ import annotations
@@ -41,6 +57,24 @@ DRIVE_LIM = (197.0, 190.0, 160.0)  # hip class, knee (HSG40 class), ankle (HSG32
 # SMP8024 + HSG40 78 N*m (HAA, HFE, KFE), HEE (EC 60 flat + HSG20) ~40 (0.401 N*m x 100),
 # NBL9040 + HSG32 70 N*m (AIE, ADP)
 CONT_LIM = (78.0, 78.0, 40.0, 78.0, 70.0, 70.0)
+
+
+# drive current per joint N*m (linear, from the 1 s peaks at the 50 A drive peak: 197 / 50,
+# ankle 162 / 50; HEE 120 / 50 as a bound) and the drive's I^2 t fold-back
+# (electrical/parts/mhlrr_copley_drive.yaml: 25 A continuous, 50 A peak, tau 3.48 s)
+KT_NM_PER_A = (197 / 50, 197 / 50, 120 / 50, 197 / 50, 162 / 50, 162 / 50)
+I_CONT_A, I2T_TAU_S = 25.0, 3.48
+
+
+def i2t_peak(tau_abs, kt):
+    """Largest sqrt of the I^2 t filter state [A] (the drive folds back above I_CONT_A)."""
+    i2 = (tau_abs / kt) ** 2
+    a = H / I2T_TAU_S
+    x = best = 0.0
+    for v in i2:
+        x += a * (v - x)
+        best = max(best, x)
+    return math.sqrt(best)
 
 
 def longest_above(a, lim):
@@ -313,16 +347,36 @@ def main() -> None:
     ap.add_argument("--t-double", type=float, default=1.5)
     ap.add_argument("--t-transfer", type=float, default=2.0)
     ap.add_argument("--half-width", type=float, default=0.1915)
-    ap.add_argument("--foot-half-width", type=float, default=None,
-                    help="feet at +-this, hips stay at +-half-width (controller only)")
+    ap.add_argument(
+        "--foot-half-width",
+        type=float,
+        default=None,
+        help="feet at +-this, hips stay at +-half-width (controller only)",
+    )
     ap.add_argument("--pelvis-height", type=float, default=0.95)
     ap.add_argument("--step-height", type=float, default=0.05)
     ap.add_argument("--com-mod", type=int, default=1)
     ap.add_argument("--z-com", type=float, default=0.883)
-    ap.add_argument("--zmp-frame", choices=("world", "foot"), default="world",
-                    help="foot: the measured ZMP from the feet's CoPs relative to each foot, "
-                    "at the planned foot positions (re-anchored)")
+    ap.add_argument(
+        "--zmp-frame",
+        choices=("world", "foot"),
+        default="world",
+        help="foot: the measured ZMP from the feet's CoPs relative to each foot, "
+        "at the planned foot positions (re-anchored)",
+    )
     ap.add_argument("--pelvis-offset-x", type=float, default=-0.0125)
+    ap.add_argument(
+        "--wearer-mass",
+        type=float,
+        default=66.0,
+        help="the model's wearer and the feedforward's mass model (kg)",
+    )
+    ap.add_argument(
+        "--ff-wearer-mass",
+        type=float,
+        default=None,
+        help="the feedforward's wearer mass if it differs from the model's",
+    )
     ap.add_argument("--save", default=None, help="npz of the time series")
     args = ap.parse_args()
     gains = {f"{k}_{g}": v for g in ("hip", "knee", "ankle")
@@ -338,7 +392,8 @@ def main() -> None:
     sc = sc.model_copy(
         update={"controller": sc.controller.model_copy(update={"parameters": {
             "pelvis_offset_x_m": args.pelvis_offset_x, "leg_mass_fraction": args.leg_mass_fraction,
-            **geo}})}
+            **geo}}),
+            "wearer": sc.body.model_copy(update={"mass_kg": args.wearer_mass})},
     )  # fmt: skip
     if args.foot_half_width is not None:
         patch_foot_width(args.foot_half_width)
@@ -346,7 +401,7 @@ def main() -> None:
     if abs(args.half_width - al.HIP_HALF_WIDTH_M) > 1e-12:
         al.HIP_HALF_WIDTH_M = args.half_width  # the model's hip width follows (exploration)
     m = dev.build(sc, dev, H)
-    lm = LegMass()
+    lm = LegMass(args.ff_wearer_mass or args.wearer_mass)
     ctrl = ZmpComX(params, args, lm)
     m.initialize(0.0)
     duration = (params.preview_s + 2 * params.t_transfer_s
@@ -400,32 +455,39 @@ def main() -> None:
     m.terminate()
     tau, ff, rec = tau[:n], ff[:n], rec[:n]
     if args.save:
-        np.savez(args.save, tau=tau, ff=ff, rec=rec)
+        np.savez(args.save, tau=tau, ff=ff, rec=rec, q=np.asarray(ctrl_q))
     keep = rec[:, 5] > 0.05
     up = rec[:, 3].min() > 0.6 and not fell
     print(f"{args.steps} steps planned, {rec[-1, 4]:.0f} completed, COM z min "
           f"{rec[:, 3].min():.3f} m ({'walked' if up else 'FELL'} at t={rec[-1, 5]:.2f}); "
-          f"{duration:.1f} s planned, wall {wall:.1f} s; IK clamped {ctrl.ik_clamped:.0f} samples")  # fmt: skip
+          f"{duration:.1f} s planned, wall {wall:.1f} s; "
+          f"IK clamped {ctrl.ik_clamped:.0f} samples")  # fmt: skip
     names = [f"{j}_{s}" for s in "lr" for j in JOINT_NAMES]
     a = np.abs(tau)
-    print(f"{'joint':8s} {'max':>7s} {'p99.9':>7s} {'p99.5':>7s} {'>drive%':>7s} {'ffmax':>6s} {'rms':>6s} {'>lim1s':>6s}")
+    cols = ("max", "p99.9", "p99.5", ">drive%", "ffmax", "rms", ">lim1s", "I2t A")
+    print(f"{'joint':8s} " + " ".join(f"{c:>7s}" for c in cols))
     for i, name in enumerate(names):
         lim = DRIVE_LIM[0 if i % 6 <= 2 else (1 if i % 6 == 3 else 2)]
         print(f"{name:8s} {a[:, i].max():7.0f} {np.percentile(a[:, i], 99.9):7.0f} "
               f"{np.percentile(a[:, i], 99.5):7.0f} {100 * (a[:, i] > lim).mean():7.2f} "
               f"{np.abs(ff[:, i]).max():6.0f} {np.sqrt(np.mean(tau[:, i] ** 2)):6.0f} "
-              f"{longest_above(a[:, i], CONT_LIM[i % 6]):6.2f}")  # fmt: skip
+              f"{longest_above(a[:, i], CONT_LIM[i % 6]):6.2f} "
+              f"{i2t_peak(a[:, i], KT_NM_PER_A[i % 6]):6.1f}")  # fmt: skip
     ex, ey = np.abs(rec[keep, 1]), np.abs(rec[keep, 2])
     print(f"ZMP - planned ZMP: x mean {1e3 * ex.mean():.1f} max {1e3 * ex.max():.1f} mm, "
           f"y mean {1e3 * ey.mean():.1f} max {1e3 * ey.max():.1f} mm")  # fmt: skip
     mg = rec[keep, 0]
     qa = np.asarray(ctrl_q)
-    print("joint angle range [deg] over the run (ROM: HAA -30..60 HFE -25..125 HEE -30..60 "
-          "KFE 0..130 AIE -35..15 ADP -50..30):")
+    print(
+        "joint angle range [deg] over the run (ROM: HAA -30..60 HFE -25..125 HEE -30..60 "
+        "KFE 0..130 AIE -35..15 ADP -50..30):"
+    )
     print("  " + " ".join(f"{nm}:{np.degrees(qa[:, i].min()):.0f}..{np.degrees(qa[:, i].max()):.0f}"
                           for i, nm in enumerate(names)))  # fmt: skip
-    print(f"least ROM margin {np.degrees(rec[:, 10].min()):.1f} deg (negative: on an end stop, "
-          f"{100 * (rec[:, 10] < 0).mean():.2f} % of samples)")
+    print(
+        f"least ROM margin {np.degrees(rec[:, 10].min()):.1f} deg (negative: on an end stop, "
+        f"{100 * (rec[:, 10] < 0).mean():.2f} % of samples)"
+    )
     print(f"least ZMP margin {1e3 * mg.min():.1f} mm; p1 {1e3 * np.percentile(mg, 1):.1f} mm; "
           f"share of samples < 10 mm {100 * (mg < 0.01).mean():.2f} %")  # fmt: skip
 
