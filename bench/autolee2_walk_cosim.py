@@ -26,7 +26,7 @@ from bench.autolee2_walk_explore import LegMass, ZmpComX
 from controller.zmp_com import OUTPUTS, ZmpComParams
 from cosim.component import port_offsets
 from cosim.master import Master
-from cosim.scenario import PROJECT_ROOT, load_scenario
+from cosim.scenario import PROJECT_ROOT, EventSpec, load_scenario
 from mechanics import autolee2 as al
 
 
@@ -103,6 +103,13 @@ def main() -> None:
     ap.add_argument("--tau-lim", type=lambda s: [float(v) for v in s.split(",")],
                     default=[197.0, 190.0, 160.0])  # fmt: skip
     ap.add_argument("--zmp-frame", choices=("world", "foot"), default="foot")
+    ap.add_argument("--wearer-mass", type=float, default=66.0)
+    ap.add_argument(
+        "--push",
+        type=lambda s: [float(v) for v in s.split(",")],
+        default=None,
+        help="at_s,fy_N,duration_s: a lateral push on the waist",
+    )
     ap.add_argument("--result", default="/tmp/walk/cosim_walk.mcap")
     args = ap.parse_args()
     params = dict(
@@ -123,8 +130,13 @@ def main() -> None:
             "name": "autolee2_walk_explore",
             "duration_s": round(duration, 3),
             "controller": sc.controller.model_copy(update={"mode": 1, "parameters": params}),
+            "wearer": sc.body.model_copy(update={"mass_kg": args.wearer_mass}),
         }
     )
+    if args.push:
+        at, fy, dur = args.push
+        ev = EventSpec(at_s=at, action="push", force_N=[0.0, fy, 0.0], duration_s=dur)
+        sc = sc.model_copy(update={"events": (ev,)})
     al.HIP_HALF_WIDTH_M = args.half_width  # the model's hips (exploration: a hardware change)
     Path(args.result).parent.mkdir(parents=True, exist_ok=True)
     m = Master(sc, result_path=Path(args.result))
@@ -134,7 +146,7 @@ def main() -> None:
         **{f"kp_{j}": None for j in ("haa", "hfe", "hee", "kfe", "aie", "adp")},
         **{f"kd_{j}": None for j in ("haa", "hfe", "hee", "kfe", "aie", "adp")},
     )  # fmt: skip
-    ctrl = ZmpComX(p, xargs, LegMass())
+    ctrl = ZmpComX(p, xargs, LegMass(args.wearer_mass))
     m.ctrl = PyController(m.ctrl, m, ctrl, args.zmp_frame)
     t0 = time.perf_counter()
     res = m.run(progress=False)
