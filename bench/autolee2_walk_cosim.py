@@ -26,7 +26,7 @@ from bench.autolee2_walk_explore import LegMass, ZmpComX
 from controller.zmp_com import OUTPUTS, ZmpComParams
 from cosim.component import port_offsets
 from cosim.master import Master
-from cosim.scenario import PROJECT_ROOT, EventSpec, load_scenario
+from cosim.scenario import PROJECT_ROOT, CheckSpec, EventSpec, load_scenario
 from mechanics import autolee2 as al
 
 
@@ -133,6 +133,9 @@ def main() -> None:
             "wearer": sc.body.model_copy(update={"mass_kg": args.wearer_mass}),
         }
     )
+    # a walk that falls must fail: the COM stays up (the squat scenario has no such check)
+    up = CheckSpec(name="com_up", signal="contact.com_z", reduce="min", min=0.7, after_s=0.05)
+    sc = sc.model_copy(update={"checks": (*sc.checks, up)})
     if args.push:
         at, fy, dur = args.push
         ev = EventSpec(at_s=at, action="push", force_N=[0.0, fy, 0.0], duration_s=dur)
