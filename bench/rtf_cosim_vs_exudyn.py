@@ -59,7 +59,7 @@ def run_autolee2_alone(sc) -> float:
     t0 = time.perf_counter()
     for k in range(sc.n_steps):
         t = k * h
-        out = ctrl.step(t, y[:12], y[12:24], None, y[30], y[31], mode)
+        out = ctrl.step(t, y[:12], y[12:24], None, y[30], y[31], mode, y[24:26] + y[48:52])
         u[:12] = out.tau_cmd
         mech.step(t, h)
     wall = time.perf_counter() - t0

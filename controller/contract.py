@@ -27,6 +27,9 @@ name               size   unit  meaning (ground frame: x forward, y left, origin
 =================  =====  ====  ===========================================================
 ``foot_force[j]``  2      N     foot normal force (ankle load cells / sole sensors),
                                 j = 0 left, 1 right
+``foot_cop[i]``    4      m     centre of pressure of each foot relative to its ankle
+                                centre in the foot frame (foot F/T sensors): x_l, y_l,
+                                x_r, y_r
 ``foot_x[j]``      2      m     forward position of the foot's ankle centre, j as above
 ``crutch_x``       1      m     forward position of the crutch tips (mean of both)
 ``cop_x``          1      m     system centre of pressure (feet + crutches), forward
@@ -83,6 +86,7 @@ JOINT_OUTPUT = ("tau_cmd", "N*m")
 #: optional Real inputs: (base name, number of elements (1 = scalar, no index), unit)
 OPTIONAL_REAL_INPUTS = (
     ("foot_force", 2, "N"),
+    ("foot_cop", 4, "m"),
     ("foot_x", 2, "m"),
     ("crutch_x", 1, "m"),
     ("cop_x", 1, "m"),

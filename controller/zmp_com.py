@@ -57,8 +57,14 @@ Per control sample k (step T = 1 ms, AutoLEE-II's 1 kHz EtherCAT loop, REFERENCE
    a = -(k0 dz + k1 dx + k2 dx'), integrated exactly over T (zero-order hold: the
    discretisation of lipm.closed_loop), |dx| <= dcom_max_m (at the bound the outward
    velocity is zeroed); com_cmd = com_ref + dx, same in y with ky.  com_modification = 0:
-   the measurement is ignored (dz = 0), so dx returns smoothly to 0 under the same law
-   (and stays exactly 0 if it was 0).
+   the measured ZMP is ignored (dz = 0), so dx returns smoothly to 0 under the same law
+   (and stays exactly 0 if it was 0).  The measured ZMP: the ``zmp_x``/``zmp_y`` inputs, or
+   with ``zmp_feet`` = 1 the feet's F/T readings placed at the planned ankles of sample k,
+   sum_i f_i (ankle_i + cop_i) / sum_i f_i (``foot_force``, ``foot_cop``; the inputs while
+   the feet carry less than ZMP_FEET_MIN_N): a foot that landed a few mm off its planned
+   place then shifts the ZMP with it instead of reading as a ZMP error the CoM chases
+   (measured: the feet drift step by step under the world-frame feedback,
+   docs/decisions.md AutoLEE-II walk).
 4. Leg IK (closed form, feet flat, yaw 0, HEE = 0: no turning): pelvis upright at
    ((com_cmd_x - b (foot_x_l + foot_x_r)) / (1 - 2 b) + pelvis_offset_x_m,
    (com_cmd_y - b (foot_y_l + foot_y_r)) / (1 - 2 b), pelvis_height_m), b =
@@ -120,6 +126,8 @@ STATE_STAND, STATE_WALK, STATE_SQUAT = 0, 1, 2
 MAX_PREVIEW = 2500
 #: most steps of one walk plan
 MAX_STEPS = 100000
+#: zmp_feet: below this total foot force [N] the feet give no ZMP (the zmp_x/y inputs do)
+ZMP_FEET_MIN_N = 1.0
 #: hip-ankle distance beyond thigh + shank that still counts as reachable [m]
 REACH_TOL_M = 1e-9
 #: slack of the sample index (in samples) against round-off in t
@@ -247,6 +255,17 @@ class ZmpComParams:
         1, 4, "1", "1 = CoM modification on, 0 = off (dx, dy return to 0)", "tunable", 0, 1
     )
     dcom_max_m: float = _f(0.05, 224, "m", "bound of |dx|, |dy| (estimate)", "tunable", 0.0, 0.5)
+    zmp_feet: int = _f(
+        0,
+        5,
+        "1",
+        "measured ZMP: 0 = the zmp_x, zmp_y inputs (ground frame); 1 = from the feet's F/T "
+        "sensors (foot_force, foot_cop) placed at the planned feet, so that a foot landed "
+        "off its planned place does not read as a ZMP error",
+        "tunable",
+        0,
+        1,
+    )
     # --- squat (mode 2)
     squat_depth_m: float = _f(
         0.10, 225, "m", "pelvis descent at the bottom (estimate)", lo=0.0, hi=0.5
@@ -413,6 +432,8 @@ def check_params(p: ZmpComParams) -> str | None:
         v = getattr(p, name)
         if not math.isfinite(v) or v < 0.0:
             return f"{name} must be finite and >= 0"
+    if p.zmp_feet not in (0, 1):
+        return "zmp_feet must be 0 or 1"
     for name, lo, hi, msg in _FF_RANGES:
         if not _in(getattr(p, name), lo, hi):
             return msg
@@ -769,6 +790,14 @@ INPUTS = (
     ("tau_meas", 12, "N*m", "joint torque sensor (not used by this control law)"),
     ("zmp_x", 1, "m", "measured total ZMP in the ground frame, forward"),
     ("zmp_y", 1, "m", "measured total ZMP in the ground frame, left"),
+    ("foot_force", 2, "N", "foot normal force (foot F/T sensor), left / right"),
+    (
+        "foot_cop",
+        4,
+        "m",
+        "centre of pressure of each foot relative to its ankle centre in the foot frame "
+        "(x_l, y_l, x_r, y_r; foot F/T sensors)",
+    ),
 )
 #: anatomical meaning of the positive direction per joint j (index 6 * leg + j)
 JOINT_SIGNS = (
@@ -885,6 +914,7 @@ class ZmpCom:
         self.q_ref = [0.0] * N_JOINTS
         self.qd_ref = [0.0] * N_JOINTS
         self.tau_ff = [0.0] * N_JOINTS  # static feedforward of the last sample (ff_gain > 0)
+        self.feet = (0.0,) * 6  # the feet's F/T inputs (step's ``feet``)
         self.sample_out: dict | None = None
 
     # -------------------------------------------------------------- reference
@@ -1064,6 +1094,11 @@ class ZmpCom:
 
         # CoM modification (measured ZMP of sample k acts from k+1 on)
         on = p.com_modification == 1
+        feet = self.feet
+        if p.zmp_feet == 1 and feet[0] + feet[1] > ZMP_FEET_MIN_N:  # at the planned feet
+            fl, fr, tot = feet[0], feet[1], feet[0] + feet[1]
+            zmp_x = (fl * (ank[0] + feet[2]) + fr * (ank[1] + feet[4])) / tot
+            zmp_y = (fl * (ank[2] + feet[3]) + fr * (ank[3] + feet[5])) / tot
         self.dx = _modify(self.dx, (zmp_x - px) if on else 0.0, p.kx0, p.kx1, p.kx2, p)
         self.dy = _modify(self.dy, (zmp_y - py) if on else 0.0, p.ky0, p.ky1, p.ky2, p)
 
@@ -1092,10 +1127,14 @@ class ZmpCom:
         zmp_x: float = 0.0,
         zmp_y: float = 0.0,
         mode: int = MODE_WALK,
+        feet=None,
     ) -> ZmpComOutput:
-        """Outputs at t for the sensor values at t (tau_meas accepted for parity, unused)."""
+        """Outputs at t for the sensor values at t (tau_meas accepted for parity, unused);
+        ``feet`` = (foot_force l, r, foot_cop x_l, y_l, x_r, y_r), used with zmp_feet = 1."""
         del tau_meas
         p = self.params
+        if feet is not None:
+            self.feet = tuple(feet)
         if mode not in (MODE_STAND, MODE_WALK, MODE_SQUAT):
             raise ValueError(f"mode = {mode} is invalid (0 = stand, 1 = walk, 2 = squat)")
         if not self.started:

@@ -13,9 +13,9 @@ lipe       treadmill endurance rig, 70 kg dummy (lipe_rig.py)   2 hips   foot_fo
 mhlrr      one-leg rehabilitation orthosis on its base          hip,     mode
            (mhlrr_leg.py), the wearer's leg attached            knee,
                                                                 ankle
-autolee2   3D self-balancing exoskeleton with its wearer on     12       zmp_x, zmp_y,
-           the ground (autolee2.py), standing in the            (6 per   mode
-           controller's initial posture                         leg)
+autolee2   3D self-balancing exoskeleton with its wearer on     12       foot_force,
+           the ground (autolee2.py), standing in the            (6 per   foot_cop, zmp_x,
+           controller's initial posture                         leg)     zmp_y, mode
 =========  ===================================================  =======  =================
 
 CANopen (``can.profile: cia402``, cosim/cia402.py): every drive is a CiA 402 node read from
@@ -48,6 +48,11 @@ class Device:
     build: Callable  # (scenario, device, step_s) -> mechanics component
     # CiA 402 profile: the drives' EDS and per-joint object values ((index, sub) -> raw value;
     # empty: the EDS values for every joint)
+    # controller input -> mechanics output of another name (default: the same name;
+    # foot_force -> foot_fn, the load cells of the sagittal models)
+    sensor_ports: Mapping[str, str] = field(
+        default_factory=lambda: {"foot_force": "foot_fn"}, compare=False
+    )
     eds_file: Path = PROJECT_ROOT / "cosim" / "eds" / "exo_drive.eds"
     canopen_od: tuple[Mapping[tuple[int, int], int | float], ...] = field(default=(), compare=False)
 
@@ -83,7 +88,8 @@ def _autolee2(scenario, device: Device, step_s: float, **model_args):
     stands in it instead of falling into it from straight legs.  The drives' reflected motor
     rotors come from the electrical file (J N^2, the rigid-gear rule of the other devices).
     ``model_args`` go to the model (``device.build(..., exo_mass_scale=1.1)``:
-    bench/autolee2_mass_study.py)."""
+    bench/autolee2_mass_study.py).  The hip centres sit at the controller's
+    ``hip_half_width_m`` (the device's geometry and the gait plan agree)."""
     from controller.zmp_com import ZmpCom, ZmpComParams
     from electrical.system import ElectricalParams
     from mechanics.autolee2 import AutoLee2
@@ -91,12 +97,14 @@ def _autolee2(scenario, device: Device, step_s: float, **model_args):
     d = scenario.body
     names = set(ZmpComParams.names())
     given = {k: v for k, v in scenario.controller.parameters.items() if k in names}
-    first = ZmpCom(ZmpComParams(**given)).step(0.0, [0.0] * 12, [0.0] * 12, mode=0)
+    first_params = ZmpComParams(**given)
+    first = ZmpCom(first_params).step(0.0, [0.0] * 12, [0.0] * 12, mode=0)
     acts = ElectricalParams.from_yaml(device.electrical_file).actuators
     rotor = tuple(a.motor.rotor_inertia_kg_m2 * a.harmonic_drive.ratio**2 for a in acts)
     if scenario.electrical.gear_compliance:
         rotor = (0.0,) * 12  # a compliant gear carries the rotor itself (as LIPE)
     return AutoLee2(
+        hip_half_width_m=first_params.hip_half_width_m,  # the controller's step width
         rotor_inertia_kgm2=rotor,
         wearer_mass_kg=d.mass_kg,
         wearer_height_m=d.height_m if d.height_m is not None else 1.65,
@@ -192,7 +200,8 @@ DEVICES: dict[str, Device] = {
         joints=AUTOLEE2_JOINTS,
         angle_labels=AUTOLEE2_JOINTS,
         tau_port="tau",
-        inputs=("zmp_x", "zmp_y", "mode"),
+        inputs=("foot_force", "foot_cop", "zmp_x", "zmp_y", "mode"),
+        sensor_ports={"foot_force": "foot_fz"},  # the foot F/T sensors' normal force
         contact_ports=(
             ("foot_fz", FEET),
             ("foot_zmp", ("x_l", "y_l", "x_r", "y_r")),

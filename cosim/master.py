@@ -100,9 +100,6 @@ from cosim.scenario import CanBusSpec, Scenario
 from electrical.system import ElectricalParams, ElectricalSystem
 
 # controller input -> mechanics output it is read from, where the names differ
-MECHANICS_PORT = {"foot_force": "foot_fn"}
-
-
 def controller_parameters(scenario: Scenario, mech, declared) -> dict[str, float | int]:
     """FMU parameter values: gait values from the scenario and the device model (for the
     parameters the FMU declares), overridden by the scenario's ``controller.parameters``."""
@@ -325,10 +322,11 @@ class Master:
         self._ci_qd = ci["qd"].start
         self._ci_tm = ci["tau_meas"].start
         # optional sensor inputs of the controller, read from the mechanics output of the
-        # same name (foot_force: the load cells' foot_fn), wired straight to the main board
+        # same name or the device's alias (cosim/devices.py sensor_ports), wired straight to
+        # the main board
         self._ci_sensors = []
         for name in spec.optional_real_vrs if spec is not None else ():
-            port = MECHANICS_PORT.get(name, name)
+            port = self.device.sensor_ports.get(name, name)
             if port not in mo:
                 raise ConfigError(
                     f"{scenario.source_path}: device {scenario.device} lists controller input "

@@ -48,7 +48,10 @@ FOOT_L_M, FOOT_W_M = 0.290, 0.130  # "foot thickness 290" read as the plate leng
 # y extent +-25.65 cm = hip half width + half the foot width
 SOLE_X_M = (-0.126, 0.164)
 FOOT_COM_X_M = 0.5 * (SOLE_X_M[0] + SOLE_X_M[1])
-HIP_HALF_WIDTH_M = 0.1915  # as the zmp_com controller (support surface half width - half foot)
+# hip centres at y = +-this by default, as the zmp_com controller's default (the published
+# support surface half width minus half a foot); a model parameter (``hip_half_width_m``):
+# the walk uses the wearer's hip joint centres (docs/decisions.md, AutoLEE-II walk)
+HIP_HALF_WIDTH_M = 0.1915
 # exoskeleton 84.7 kg (REFERENCE.md) over the links: an estimate (no published split)
 EXO_SPLIT_KG = {"waist": 24.7, "hip": 6.0, "thigh": 8.0, "shank": 6.0, "ankle": 4.0, "foot": 6.0}
 JOINTS = ("HAA", "HFE", "HEE", "KFE", "AIE", "ADP")  # zmp_com's order (controller/zmp_com.py)
@@ -112,7 +115,7 @@ def _rot(axis: tuple[int, int, int], a: float) -> np.ndarray:
     return r
 
 
-def initial_poses(q: tuple[float, ...]):
+def initial_poses(q: tuple[float, ...], hip_half_width_m: float = HIP_HALF_WIDTH_M):
     """Initial pose of every body for joint angles ``q`` (12, model order and signs) from the
     upright reference: forward kinematics down each leg from the waist (kept upright), then a
     shift of the whole model that puts the lowest sole corner on the ground and the ankles'
@@ -124,7 +127,7 @@ def initial_poses(q: tuple[float, ...]):
     legs, lows, ankles = [], [], []
     for leg in range(2):
         side = 1.0 if leg == 0 else -1.0
-        y0 = side * HIP_HALF_WIDTH_M
+        y0 = side * hip_half_width_m
         P_h, P_k, P_a = (np.array([0.0, y0, z]) for z in (z_hip, z_knee, ANKLE_H_M))
 
         def r(jn, rot, leg=leg, side=side):  # the joint's rotation in the chain
@@ -172,7 +175,9 @@ class AutoLee2:
     right sole, m), ``foot_contact`` (2: 1 = the foot carries > CONTACT_FZ_N) and
     ``zmp_margin`` (m: distance of the ZMP inside the polygon's boundary, negative outside;
     :func:`support_margin`), ``rom_margin`` (rad: the smallest distance of a joint angle
-    inside its ROM_DEG range, negative beyond it).  ``initial_q``: the posture at t0 (12
+    inside its ROM_DEG range, negative beyond it), ``foot_cop`` (4: x_l, y_l, x_r, y_r, m:
+    each foot's centre of pressure relative to its ankle centre in the foot frame, what the
+    F/T sensor between the foot plates gives; 0 for an unloaded foot).  ``initial_q``: the posture at t0 (12
     joint angles, feet flat, e.g. the controller's first reference; :func:`initial_poses`).
     ``exo_mass_scale`` scales every exoskeleton link mass (sensitivity studies, issue: +-10 %).
     ``rotor_inertia_kgm2`` (12): each drive's motor rotor reflected through its gear, J N^2,
@@ -197,6 +202,7 @@ class AutoLee2:
         Port("foot_contact", 2, "1"),
         Port("zmp_margin", 1, "m"),
         Port("rom_margin", 1, "rad"),
+        Port("foot_cop", 4, "m"),
     )
 
     def __init__(self, wearer_mass_kg: float = 66.0, wearer_height_m: float = 1.65,
@@ -206,7 +212,8 @@ class AutoLee2:
                  solver: SolverParams = _SOLVER,
                  initial_q: tuple[float, ...] | None = None,
                  rotor_inertia_kgm2: tuple[float, ...] = (0.0,) * 12,
-                 exo_mass_scale: float = 1.0):  # fmt: skip
+                 exo_mass_scale: float = 1.0,
+                 hip_half_width_m: float = HIP_HALF_WIDTH_M):  # fmt: skip
         self.name = name
         self.step_size_s = step_size_s
         self._wb = winter_body(wearer_mass_kg, wearer_height_m)
@@ -214,7 +221,7 @@ class AutoLee2:
         self._contact = contact
         self._solver_params = solver
         self.u = [0.0] * 15
-        self.y = [0.0] * 48
+        self.y = [0.0] * 52
         d2r = math.pi / 180.0
         self._limits = [tuple(d2r * x for x in ROM_DEG[j]) for _ in range(2) for j in JOINTS]
         q0 = tuple(float(x) for x in initial_q) if initial_q is not None else (0.0,) * 12
@@ -224,6 +231,9 @@ class AutoLee2:
         if len(rotor_inertia_kgm2) != 12 or not all(x >= 0.0 for x in rotor_inertia_kgm2):
             raise ValueError(f"{name}: rotor_inertia_kgm2 must be 12 values >= 0")
         self._rotor = tuple(float(x) for x in rotor_inertia_kgm2)
+        if not (math.isfinite(hip_half_width_m) and 0.05 <= hip_half_width_m <= 0.3):
+            raise ValueError(f"{name}: hip_half_width_m must be in [0.05, 0.3] m")
+        self.hip_half_width_m = float(hip_half_width_m)
         if not (math.isfinite(exo_mass_scale) and 0.5 <= exo_mass_scale <= 1.5):
             raise ValueError(f"{name}: exo_mass_scale must be in [0.5, 1.5], got {exo_mass_scale}")
         self._exo = {k: v * exo_mass_scale for k, v in EXO_SPLIT_KG.items()}
@@ -248,7 +258,7 @@ class AutoLee2:
         ground = mbs.CreateGround(referencePosition=[0, 0, 0])
         self._bodies = []  # (object, mass)
 
-        poses = initial_poses(self._q0)
+        poses = initial_poses(self._q0, self.hip_half_width_m)
 
         def body(mass, dims, com, pose=None, rotor=None):
             """A rigid body at ``com`` (upright reference), starting in ``pose`` (a rotation
@@ -285,9 +295,10 @@ class AutoLee2:
         self._push_now = (0.0, 0.0, 0.0)
         self._joints = []  # (torsional spring-damper object, sign) in joint order
         self._feet = []
+        self._ankle_local = []  # the ankle centre in each foot body's frame
         for leg in range(2):
             side = 1.0 if leg == 0 else -1.0  # left = +y
-            y0 = side * HIP_HALF_WIDTH_M
+            y0 = side * self.hip_half_width_m
             hip = [0.0, y0, z_hip]
             small = [0.05, 0.05, 0.05]
             ps = poses[1][leg]  # h1, h2, thigh, shank, a1, foot
@@ -347,6 +358,7 @@ class AutoLee2:
                     )  # fmt: skip
                 )
             self._feet.append((foot, contacts))
+            self._ankle_local.append([-FOOT_COM_X_M, 0.0, ANKLE_H_M - 0.04])
         mbs.Assemble()
 
     def initialize(self, t0: float) -> None:
@@ -404,6 +416,7 @@ class AutoLee2:
             y[12 + i] = sign * float(mbs.GetObjectOutput(spring, omega))
         force = exu.OutputVariableType.Force
         pos = exu.OutputVariableType.Position
+        rotm = exu.OutputVariableType.RotationMatrix
         fz_all = mx = my = 0.0
         support = []  # sole corners of the feet in contact
         for leg, (foot, contacts) in enumerate(self._feet):
@@ -427,6 +440,14 @@ class AutoLee2:
             y[24 + leg] = fz
             y[26 + 2 * leg] = fx_m / fz if fz > 0 else 0.0
             y[27 + 2 * leg] = fy_m / fz if fz > 0 else 0.0
+            if fz > 0:  # the F/T sensor's view: R^T (cop - ankle), x and y
+                a = mbs.GetObjectOutputBody(foot, pos, localPosition=self._ankle_local[leg])
+                r = mbs.GetObjectOutputBody(foot, rotm)
+                d = (y[26 + 2 * leg] - float(a[0]), y[27 + 2 * leg] - float(a[1]), -float(a[2]))
+                y[48 + 2 * leg] = float(r[0] * d[0] + r[3] * d[1] + r[6] * d[2])
+                y[49 + 2 * leg] = float(r[1] * d[0] + r[4] * d[1] + r[7] * d[2])
+            else:
+                y[48 + 2 * leg] = y[49 + 2 * leg] = 0.0
             fz_all += fz
             mx += fx_m
             my += fy_m

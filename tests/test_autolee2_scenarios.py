@@ -51,6 +51,32 @@ def test_the_same_gains_squat_with_the_lightest_and_heaviest_wearer(wearer_kg, t
     assert all(v.ok for v in result.verdicts), [v.label for v in result.verdicts if not v.ok]
 
 
+def test_the_walk_scenario_walks_inside_its_checks(tmp_path):
+    # scenarios/autolee2_walk.yaml cut to 3 of its 20 steps (the whole walk: 35 s simulated,
+    # ~50 s wall; docs/decisions.md), its own checks with the step count to match
+    sc = load_scenario(SCENARIOS / "autolee2_walk.yaml")
+    n = 3
+    params = {**sc.controller.parameters, "n_steps": n}
+    checks = tuple(
+        c.model_copy(update={"min": float(n)}) if c.name == "walked_20_steps" else c
+        for c in sc.checks
+    )
+    sc = sc.model_copy(
+        update={
+            "duration_s": 1.6 + 1.0 + n * 1.5 + 1.5,
+            "controller": sc.controller.model_copy(update={"parameters": params}),
+            "checks": checks,
+        }
+    )
+    result, run = _run(sc, tmp_path)
+    assert all(v.ok for v in result.verdicts), [v.label for v in result.verdicts if not v.ok]
+    c = run.topics["contact"]
+    # n steps of 12 cm, the last one beside the other foot: the body moved (n - 1) x 12 cm
+    assert c.column("com_x")[-1] - c.column("com_x")[0] == pytest.approx((n - 1) * 0.12, abs=0.02)
+    margin = min(v.value for v in result.verdicts if v.name == "zmp_in_support")
+    assert margin >= 0.02
+
+
 def test_a_lateral_tilt_moves_the_zmp_left_with_the_feet_still(tmp_path):
     sc = load_scenario(SCENARIOS / "autolee2_tilt.yaml")
     left = [e for e in sc.events if e.parameter == "com_offset_y_m" and e.value > 0]

@@ -1,6 +1,6 @@
 """Write the model and build descriptions of the zmp_com FMU from controller/zmp_com.py.
 
-The zmp_com FMU has 39 inputs, 57 outputs and 59 parameters; their names, value
+The zmp_com FMU has 45 inputs, 57 outputs and 60 parameters; their names, value
 references, units, start values, ranges and descriptions live once, in the Python reference
 (``INPUTS``, ``OUTPUTS``, ``ZmpComParams`` field metadata), and this script writes the four
 XML files of fmus/zmp_com/ from them (FMI 2.0 and 3.0 model descriptions, build
@@ -43,13 +43,14 @@ UNITS = {
     "N*m": 'kg="1" m="2" s="-2"',
     "m": 'm="1"',
     "kg": 'kg="1"',
+    "N": 'kg="1" m="1" s="-2"',
     "s": 's="1"',
     "1/s": 's="-1"',
     "1/s2": 's="-2"',
     "N*m/rad": 'kg="1" m="2" s="-2" rad="-1"',
     "N*m*s/rad": 'kg="1" m="2" s="-1" rad="-1"',
 }
-VR3_INT_OFFSET = 40  # zmp_com_vars.c
+VR3_INT_OFFSET = 60  # zmp_com_vars.c
 VR3_TIME = 1000
 MODE = dict(
     name="mode",

@@ -41,6 +41,7 @@
     <Unit name="N*m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="m"><BaseUnit m="1"/></Unit>
     <Unit name="kg"><BaseUnit kg="1"/></Unit>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
     <Unit name="1/s"><BaseUnit s="-1"/></Unit>
     <Unit name="1/s2"><BaseUnit s="-2"/></Unit>
@@ -169,6 +170,24 @@
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="zmp_y" valueReference="37" causality="input" variability="continuous" description="measured total ZMP in the ground frame, left">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="foot_force[0]" valueReference="38" causality="input" variability="continuous" description="foot normal force (foot F/T sensor), left / right">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="foot_force[1]" valueReference="39" causality="input" variability="continuous" description="foot normal force (foot F/T sensor), left / right">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="foot_cop[0]" valueReference="40" causality="input" variability="continuous" description="centre of pressure of each foot relative to its ankle centre in the foot frame (x_l, y_l, x_r, y_r; foot F/T sensors)">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="foot_cop[1]" valueReference="41" causality="input" variability="continuous" description="centre of pressure of each foot relative to its ankle centre in the foot frame (x_l, y_l, x_r, y_r; foot F/T sensors)">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="foot_cop[2]" valueReference="42" causality="input" variability="continuous" description="centre of pressure of each foot relative to its ankle centre in the foot frame (x_l, y_l, x_r, y_r; foot F/T sensors)">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="foot_cop[3]" valueReference="43" causality="input" variability="continuous" description="centre of pressure of each foot relative to its ankle centre in the foot frame (x_l, y_l, x_r, y_r; foot F/T sensors)">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="mode" valueReference="0" causality="input" variability="discrete" description="0 = stand (hold posture), 1 = walk (one plan per request), 2 = squat">
@@ -435,6 +454,9 @@
     <ScalarVariable name="dcom_max_m" valueReference="224" causality="parameter" variability="tunable" description="bound of |dx|, |dy| (estimate)">
       <Real unit="m" start="0.05" min="0.0" max="0.5"/>
     </ScalarVariable>
+    <ScalarVariable name="zmp_feet" valueReference="5" causality="parameter" variability="tunable" description="measured ZMP: 0 = the zmp_x, zmp_y inputs (ground frame); 1 = from the feet's F/T sensors (foot_force, foot_cop) placed at the planned feet, so that a foot landed off its planned place does not read as a ZMP error">
+      <Integer start="0" min="0" max="1"/>
+    </ScalarVariable>
     <ScalarVariable name="squat_depth_m" valueReference="225" causality="parameter" variability="fixed" description="pelvis descent at the bottom (estimate)">
       <Real unit="m" start="0.1" min="0.0" max="0.5"/>
     </ScalarVariable>
@@ -514,122 +536,122 @@
 
   <ModelStructure>
     <Outputs>
-      <Unknown index="40" dependencies="1 13 37 38 39"/>
-      <Unknown index="41" dependencies="2 14 37 38 39"/>
-      <Unknown index="42" dependencies="3 15 37 38 39"/>
-      <Unknown index="43" dependencies="4 16 37 38 39"/>
-      <Unknown index="44" dependencies="5 17 37 38 39"/>
-      <Unknown index="45" dependencies="6 18 37 38 39"/>
-      <Unknown index="46" dependencies="7 19 37 38 39"/>
-      <Unknown index="47" dependencies="8 20 37 38 39"/>
-      <Unknown index="48" dependencies="9 21 37 38 39"/>
-      <Unknown index="49" dependencies="10 22 37 38 39"/>
-      <Unknown index="50" dependencies="11 23 37 38 39"/>
-      <Unknown index="51" dependencies="12 24 37 38 39"/>
-      <Unknown index="52" dependencies="39"/>
-      <Unknown index="53" dependencies="39"/>
-      <Unknown index="54" dependencies="39"/>
-      <Unknown index="55" dependencies="39"/>
-      <Unknown index="56" dependencies="39"/>
-      <Unknown index="57" dependencies="39"/>
-      <Unknown index="58" dependencies="39"/>
-      <Unknown index="59" dependencies="39"/>
-      <Unknown index="60" dependencies="39"/>
-      <Unknown index="61" dependencies="39"/>
-      <Unknown index="62" dependencies="39"/>
-      <Unknown index="63" dependencies="39"/>
-      <Unknown index="64" dependencies="37 38 39"/>
-      <Unknown index="65" dependencies="37 38 39"/>
-      <Unknown index="66" dependencies="37 38 39"/>
-      <Unknown index="67" dependencies="37 38 39"/>
-      <Unknown index="68" dependencies="37 38 39"/>
-      <Unknown index="69" dependencies="37 38 39"/>
-      <Unknown index="70" dependencies="37 38 39"/>
-      <Unknown index="71" dependencies="37 38 39"/>
-      <Unknown index="72" dependencies="37 38 39"/>
-      <Unknown index="73" dependencies="37 38 39"/>
-      <Unknown index="74" dependencies="37 38 39"/>
-      <Unknown index="75" dependencies="37 38 39"/>
-      <Unknown index="76" dependencies="39"/>
-      <Unknown index="77" dependencies="39"/>
-      <Unknown index="78" dependencies="39"/>
-      <Unknown index="79" dependencies="39"/>
-      <Unknown index="80" dependencies="39"/>
-      <Unknown index="81" dependencies="39"/>
-      <Unknown index="82" dependencies="39"/>
-      <Unknown index="83" dependencies="39"/>
-      <Unknown index="84" dependencies="39"/>
-      <Unknown index="85" dependencies="39"/>
-      <Unknown index="86" dependencies="39"/>
-      <Unknown index="87" dependencies="39"/>
-      <Unknown index="88" dependencies="39"/>
-      <Unknown index="89" dependencies="39"/>
-      <Unknown index="90" dependencies="39"/>
-      <Unknown index="91" dependencies="39"/>
-      <Unknown index="92" dependencies="39"/>
-      <Unknown index="93" dependencies="39"/>
-      <Unknown index="94" dependencies="39"/>
-      <Unknown index="95" dependencies="39"/>
-      <Unknown index="96" dependencies="39"/>
+      <Unknown index="46" dependencies="1 13 37 38 45"/>
+      <Unknown index="47" dependencies="2 14 37 38 45"/>
+      <Unknown index="48" dependencies="3 15 37 38 45"/>
+      <Unknown index="49" dependencies="4 16 37 38 45"/>
+      <Unknown index="50" dependencies="5 17 37 38 45"/>
+      <Unknown index="51" dependencies="6 18 37 38 45"/>
+      <Unknown index="52" dependencies="7 19 37 38 45"/>
+      <Unknown index="53" dependencies="8 20 37 38 45"/>
+      <Unknown index="54" dependencies="9 21 37 38 45"/>
+      <Unknown index="55" dependencies="10 22 37 38 45"/>
+      <Unknown index="56" dependencies="11 23 37 38 45"/>
+      <Unknown index="57" dependencies="12 24 37 38 45"/>
+      <Unknown index="58" dependencies="45"/>
+      <Unknown index="59" dependencies="45"/>
+      <Unknown index="60" dependencies="45"/>
+      <Unknown index="61" dependencies="45"/>
+      <Unknown index="62" dependencies="45"/>
+      <Unknown index="63" dependencies="45"/>
+      <Unknown index="64" dependencies="45"/>
+      <Unknown index="65" dependencies="45"/>
+      <Unknown index="66" dependencies="45"/>
+      <Unknown index="67" dependencies="45"/>
+      <Unknown index="68" dependencies="45"/>
+      <Unknown index="69" dependencies="45"/>
+      <Unknown index="70" dependencies="37 38 45"/>
+      <Unknown index="71" dependencies="37 38 45"/>
+      <Unknown index="72" dependencies="37 38 45"/>
+      <Unknown index="73" dependencies="37 38 45"/>
+      <Unknown index="74" dependencies="37 38 45"/>
+      <Unknown index="75" dependencies="37 38 45"/>
+      <Unknown index="76" dependencies="37 38 45"/>
+      <Unknown index="77" dependencies="37 38 45"/>
+      <Unknown index="78" dependencies="37 38 45"/>
+      <Unknown index="79" dependencies="37 38 45"/>
+      <Unknown index="80" dependencies="37 38 45"/>
+      <Unknown index="81" dependencies="37 38 45"/>
+      <Unknown index="82" dependencies="45"/>
+      <Unknown index="83" dependencies="45"/>
+      <Unknown index="84" dependencies="45"/>
+      <Unknown index="85" dependencies="45"/>
+      <Unknown index="86" dependencies="45"/>
+      <Unknown index="87" dependencies="45"/>
+      <Unknown index="88" dependencies="45"/>
+      <Unknown index="89" dependencies="45"/>
+      <Unknown index="90" dependencies="45"/>
+      <Unknown index="91" dependencies="45"/>
+      <Unknown index="92" dependencies="45"/>
+      <Unknown index="93" dependencies="45"/>
+      <Unknown index="94" dependencies="45"/>
+      <Unknown index="95" dependencies="45"/>
+      <Unknown index="96" dependencies="45"/>
+      <Unknown index="97" dependencies="45"/>
+      <Unknown index="98" dependencies="45"/>
+      <Unknown index="99" dependencies="45"/>
+      <Unknown index="100" dependencies="45"/>
+      <Unknown index="101" dependencies="45"/>
+      <Unknown index="102" dependencies="45"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="40" dependencies="1 13 37 38 39"/>
-      <Unknown index="41" dependencies="2 14 37 38 39"/>
-      <Unknown index="42" dependencies="3 15 37 38 39"/>
-      <Unknown index="43" dependencies="4 16 37 38 39"/>
-      <Unknown index="44" dependencies="5 17 37 38 39"/>
-      <Unknown index="45" dependencies="6 18 37 38 39"/>
-      <Unknown index="46" dependencies="7 19 37 38 39"/>
-      <Unknown index="47" dependencies="8 20 37 38 39"/>
-      <Unknown index="48" dependencies="9 21 37 38 39"/>
-      <Unknown index="49" dependencies="10 22 37 38 39"/>
-      <Unknown index="50" dependencies="11 23 37 38 39"/>
-      <Unknown index="51" dependencies="12 24 37 38 39"/>
-      <Unknown index="52" dependencies="39"/>
-      <Unknown index="53" dependencies="39"/>
-      <Unknown index="54" dependencies="39"/>
-      <Unknown index="55" dependencies="39"/>
-      <Unknown index="56" dependencies="39"/>
-      <Unknown index="57" dependencies="39"/>
-      <Unknown index="58" dependencies="39"/>
-      <Unknown index="59" dependencies="39"/>
-      <Unknown index="60" dependencies="39"/>
-      <Unknown index="61" dependencies="39"/>
-      <Unknown index="62" dependencies="39"/>
-      <Unknown index="63" dependencies="39"/>
-      <Unknown index="64" dependencies="37 38 39"/>
-      <Unknown index="65" dependencies="37 38 39"/>
-      <Unknown index="66" dependencies="37 38 39"/>
-      <Unknown index="67" dependencies="37 38 39"/>
-      <Unknown index="68" dependencies="37 38 39"/>
-      <Unknown index="69" dependencies="37 38 39"/>
-      <Unknown index="70" dependencies="37 38 39"/>
-      <Unknown index="71" dependencies="37 38 39"/>
-      <Unknown index="72" dependencies="37 38 39"/>
-      <Unknown index="73" dependencies="37 38 39"/>
-      <Unknown index="74" dependencies="37 38 39"/>
-      <Unknown index="75" dependencies="37 38 39"/>
-      <Unknown index="76" dependencies="39"/>
-      <Unknown index="77" dependencies="39"/>
-      <Unknown index="78" dependencies="39"/>
-      <Unknown index="79" dependencies="39"/>
-      <Unknown index="80" dependencies="39"/>
-      <Unknown index="81" dependencies="39"/>
-      <Unknown index="82" dependencies="39"/>
-      <Unknown index="83" dependencies="39"/>
-      <Unknown index="84" dependencies="39"/>
-      <Unknown index="85" dependencies="39"/>
-      <Unknown index="86" dependencies="39"/>
-      <Unknown index="87" dependencies="39"/>
-      <Unknown index="88" dependencies="39"/>
-      <Unknown index="89" dependencies="39"/>
-      <Unknown index="90" dependencies="39"/>
-      <Unknown index="91" dependencies="39"/>
-      <Unknown index="92" dependencies="39"/>
-      <Unknown index="93" dependencies="39"/>
-      <Unknown index="94" dependencies="39"/>
-      <Unknown index="95" dependencies="39"/>
-      <Unknown index="96" dependencies="39"/>
+      <Unknown index="46" dependencies="1 13 37 38 45"/>
+      <Unknown index="47" dependencies="2 14 37 38 45"/>
+      <Unknown index="48" dependencies="3 15 37 38 45"/>
+      <Unknown index="49" dependencies="4 16 37 38 45"/>
+      <Unknown index="50" dependencies="5 17 37 38 45"/>
+      <Unknown index="51" dependencies="6 18 37 38 45"/>
+      <Unknown index="52" dependencies="7 19 37 38 45"/>
+      <Unknown index="53" dependencies="8 20 37 38 45"/>
+      <Unknown index="54" dependencies="9 21 37 38 45"/>
+      <Unknown index="55" dependencies="10 22 37 38 45"/>
+      <Unknown index="56" dependencies="11 23 37 38 45"/>
+      <Unknown index="57" dependencies="12 24 37 38 45"/>
+      <Unknown index="58" dependencies="45"/>
+      <Unknown index="59" dependencies="45"/>
+      <Unknown index="60" dependencies="45"/>
+      <Unknown index="61" dependencies="45"/>
+      <Unknown index="62" dependencies="45"/>
+      <Unknown index="63" dependencies="45"/>
+      <Unknown index="64" dependencies="45"/>
+      <Unknown index="65" dependencies="45"/>
+      <Unknown index="66" dependencies="45"/>
+      <Unknown index="67" dependencies="45"/>
+      <Unknown index="68" dependencies="45"/>
+      <Unknown index="69" dependencies="45"/>
+      <Unknown index="70" dependencies="37 38 45"/>
+      <Unknown index="71" dependencies="37 38 45"/>
+      <Unknown index="72" dependencies="37 38 45"/>
+      <Unknown index="73" dependencies="37 38 45"/>
+      <Unknown index="74" dependencies="37 38 45"/>
+      <Unknown index="75" dependencies="37 38 45"/>
+      <Unknown index="76" dependencies="37 38 45"/>
+      <Unknown index="77" dependencies="37 38 45"/>
+      <Unknown index="78" dependencies="37 38 45"/>
+      <Unknown index="79" dependencies="37 38 45"/>
+      <Unknown index="80" dependencies="37 38 45"/>
+      <Unknown index="81" dependencies="37 38 45"/>
+      <Unknown index="82" dependencies="45"/>
+      <Unknown index="83" dependencies="45"/>
+      <Unknown index="84" dependencies="45"/>
+      <Unknown index="85" dependencies="45"/>
+      <Unknown index="86" dependencies="45"/>
+      <Unknown index="87" dependencies="45"/>
+      <Unknown index="88" dependencies="45"/>
+      <Unknown index="89" dependencies="45"/>
+      <Unknown index="90" dependencies="45"/>
+      <Unknown index="91" dependencies="45"/>
+      <Unknown index="92" dependencies="45"/>
+      <Unknown index="93" dependencies="45"/>
+      <Unknown index="94" dependencies="45"/>
+      <Unknown index="95" dependencies="45"/>
+      <Unknown index="96" dependencies="45"/>
+      <Unknown index="97" dependencies="45"/>
+      <Unknown index="98" dependencies="45"/>
+      <Unknown index="99" dependencies="45"/>
+      <Unknown index="100" dependencies="45"/>
+      <Unknown index="101" dependencies="45"/>
+      <Unknown index="102" dependencies="45"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

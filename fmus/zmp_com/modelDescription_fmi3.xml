@@ -2,7 +2,7 @@
 <!-- Written by fmus/zmp_com/gen_model_descriptions.py from controller/zmp_com.py: do not
      edit by hand.  The same variables as modelDescription.xml (FMI 2.0), types Real ->
      Float64, Integer -> Int32; value references as in FMI 2 except the Int32 variables
-     (FMI 2 value reference + 40) and the independent variable time
+     (FMI 2 value reference + 60) and the independent variable time
      (1000): FMI 3 numbers all variables in one space (zmp_com_vars.c). -->
 <fmiModelDescription
   fmiVersion="3.0"
@@ -35,6 +35,7 @@
     <Unit name="N*m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="m"><BaseUnit m="1"/></Unit>
     <Unit name="kg"><BaseUnit kg="1"/></Unit>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
     <Unit name="1/s"><BaseUnit s="-1"/></Unit>
     <Unit name="1/s2"><BaseUnit s="-2"/></Unit>
@@ -90,7 +91,13 @@
     <Float64 name="tau_meas[11]" valueReference="35" causality="input" variability="continuous" unit="N*m" start="0.0" description="right ankle dorsi/plantarflexion ADP, dorsiflexion positive: joint torque sensor (not used by this control law)"/>
     <Float64 name="zmp_x" valueReference="36" causality="input" variability="continuous" unit="m" start="0.0" description="measured total ZMP in the ground frame, forward"/>
     <Float64 name="zmp_y" valueReference="37" causality="input" variability="continuous" unit="m" start="0.0" description="measured total ZMP in the ground frame, left"/>
-    <Int32 name="mode" valueReference="40" causality="input" variability="discrete" start="1" min="0" max="2" description="0 = stand (hold posture), 1 = walk (one plan per request), 2 = squat"/>
+    <Float64 name="foot_force[0]" valueReference="38" causality="input" variability="continuous" unit="N" start="0.0" description="foot normal force (foot F/T sensor), left / right"/>
+    <Float64 name="foot_force[1]" valueReference="39" causality="input" variability="continuous" unit="N" start="0.0" description="foot normal force (foot F/T sensor), left / right"/>
+    <Float64 name="foot_cop[0]" valueReference="40" causality="input" variability="continuous" unit="m" start="0.0" description="centre of pressure of each foot relative to its ankle centre in the foot frame (x_l, y_l, x_r, y_r; foot F/T sensors)"/>
+    <Float64 name="foot_cop[1]" valueReference="41" causality="input" variability="continuous" unit="m" start="0.0" description="centre of pressure of each foot relative to its ankle centre in the foot frame (x_l, y_l, x_r, y_r; foot F/T sensors)"/>
+    <Float64 name="foot_cop[2]" valueReference="42" causality="input" variability="continuous" unit="m" start="0.0" description="centre of pressure of each foot relative to its ankle centre in the foot frame (x_l, y_l, x_r, y_r; foot F/T sensors)"/>
+    <Float64 name="foot_cop[3]" valueReference="43" causality="input" variability="continuous" unit="m" start="0.0" description="centre of pressure of each foot relative to its ankle centre in the foot frame (x_l, y_l, x_r, y_r; foot F/T sensors)"/>
+    <Int32 name="mode" valueReference="60" causality="input" variability="discrete" start="1" min="0" max="2" description="0 = stand (hold posture), 1 = walk (one plan per request), 2 = squat"/>
     <Float64 name="tau_cmd[0]" valueReference="100" causality="output" variability="continuous" initial="calculated" unit="N*m" description="left hip ab/adduction HAA, abduction positive: joint torque setpoint for [t, t+h)"/>
     <Float64 name="tau_cmd[1]" valueReference="101" causality="output" variability="continuous" initial="calculated" unit="N*m" description="left hip flexion/extension HFE, flexion positive: joint torque setpoint for [t, t+h)"/>
     <Float64 name="tau_cmd[2]" valueReference="102" causality="output" variability="continuous" initial="calculated" unit="N*m" description="left hip rotation HEE about the vertical, external positive: joint torque setpoint for [t, t+h)"/>
@@ -148,9 +155,9 @@
     <Float64 name="ankle_z[0]" valueReference="154" causality="output" variability="continuous" initial="calculated" unit="m" description="commanded ankle centre, up (left leg)"/>
     <Float64 name="ankle_z[1]" valueReference="155" causality="output" variability="continuous" initial="calculated" unit="m" description="commanded ankle centre, up (right leg)"/>
     <Float64 name="ik_clamped" valueReference="156" causality="output" variability="discrete" initial="calculated" description="samples since initialisation with a leg target out of reach"/>
-    <Int32 name="n_joints" valueReference="41" causality="parameter" variability="fixed" start="12" min="12" max="12" description="number of actuated joints (fixed: 12)"/>
-    <Int32 name="n_steps" valueReference="42" causality="parameter" variability="fixed" start="20" min="1" max="100000" description="steps of one walk plan"/>
-    <Int32 name="first_swing" valueReference="43" causality="parameter" variability="fixed" start="0" min="0" max="1" description="swing leg of the first step: 0 = left, 1 = right"/>
+    <Int32 name="n_joints" valueReference="61" causality="parameter" variability="fixed" start="12" min="12" max="12" description="number of actuated joints (fixed: 12)"/>
+    <Int32 name="n_steps" valueReference="62" causality="parameter" variability="fixed" start="20" min="1" max="100000" description="steps of one walk plan"/>
+    <Int32 name="first_swing" valueReference="63" causality="parameter" variability="fixed" start="0" min="0" max="1" description="swing leg of the first step: 0 = left, 1 = right"/>
     <Float64 name="step_length_m" valueReference="200" causality="parameter" variability="fixed" unit="m" start="0.12" min="-0.5" max="0.5" description="footstep advance per step (REFERENCE.md: 12 cm steps)"/>
     <Float64 name="hip_half_width_m" valueReference="201" causality="parameter" variability="fixed" unit="m" start="0.1915" min="0.001" max="0.5" description="lateral hip centre and foot position, step width = 2x (estimate: support surface y +-25.65 cm minus half the 13 cm foot width, REFERENCE.md)"/>
     <Float64 name="t_single_s" valueReference="202" causality="parameter" variability="fixed" unit="s" start="1.0" min="0.001" max="60.0" description="single support (estimate)"/>
@@ -176,8 +183,9 @@
     <Float64 name="ky0" valueReference="221" causality="parameter" variability="tunable" unit="1/s2" start="-3.0" description="K_y on dy_zmp (REFERENCE.md: -3.0)"/>
     <Float64 name="ky1" valueReference="222" causality="parameter" variability="tunable" unit="1/s2" start="12.2" description="K_y on dy_com (REFERENCE.md: 12.2)"/>
     <Float64 name="ky2" valueReference="223" causality="parameter" variability="tunable" unit="1/s" start="6.0" description="K_y on dy_com' (REFERENCE.md: 6.0)"/>
-    <Int32 name="com_modification" valueReference="44" causality="parameter" variability="tunable" start="1" min="0" max="1" description="1 = CoM modification on, 0 = off (dx, dy return to 0)"/>
+    <Int32 name="com_modification" valueReference="64" causality="parameter" variability="tunable" start="1" min="0" max="1" description="1 = CoM modification on, 0 = off (dx, dy return to 0)"/>
     <Float64 name="dcom_max_m" valueReference="224" causality="parameter" variability="tunable" unit="m" start="0.05" min="0.0" max="0.5" description="bound of |dx|, |dy| (estimate)"/>
+    <Int32 name="zmp_feet" valueReference="65" causality="parameter" variability="tunable" start="0" min="0" max="1" description="measured ZMP: 0 = the zmp_x, zmp_y inputs (ground frame); 1 = from the feet's F/T sensors (foot_force, foot_cop) placed at the planned feet, so that a foot landed off its planned place does not read as a ZMP error"/>
     <Float64 name="squat_depth_m" valueReference="225" causality="parameter" variability="fixed" unit="m" start="0.1" min="0.0" max="0.5" description="pelvis descent at the bottom (estimate)"/>
     <Float64 name="squat_period_s" valueReference="226" causality="parameter" variability="fixed" unit="s" start="4.0" min="0.01" max="600.0" description="duration of one squat (estimate)"/>
     <Float64 name="kp_hip" valueReference="227" causality="parameter" variability="tunable" unit="N*m/rad" start="1000.0" min="0.0" description="HAA/HFE/HEE stiffness (estimate)"/>
@@ -206,63 +214,63 @@
   </ModelVariables>
 
   <ModelStructure>
-    <Output valueReference="100" dependencies="0 12 36 37 40"/>
-    <Output valueReference="101" dependencies="1 13 36 37 40"/>
-    <Output valueReference="102" dependencies="2 14 36 37 40"/>
-    <Output valueReference="103" dependencies="3 15 36 37 40"/>
-    <Output valueReference="104" dependencies="4 16 36 37 40"/>
-    <Output valueReference="105" dependencies="5 17 36 37 40"/>
-    <Output valueReference="106" dependencies="6 18 36 37 40"/>
-    <Output valueReference="107" dependencies="7 19 36 37 40"/>
-    <Output valueReference="108" dependencies="8 20 36 37 40"/>
-    <Output valueReference="109" dependencies="9 21 36 37 40"/>
-    <Output valueReference="110" dependencies="10 22 36 37 40"/>
-    <Output valueReference="111" dependencies="11 23 36 37 40"/>
-    <Output valueReference="112" dependencies="40"/>
-    <Output valueReference="113" dependencies="40"/>
-    <Output valueReference="114" dependencies="40"/>
-    <Output valueReference="115" dependencies="40"/>
-    <Output valueReference="116" dependencies="40"/>
-    <Output valueReference="117" dependencies="40"/>
-    <Output valueReference="118" dependencies="40"/>
-    <Output valueReference="119" dependencies="40"/>
-    <Output valueReference="120" dependencies="40"/>
-    <Output valueReference="121" dependencies="40"/>
-    <Output valueReference="122" dependencies="40"/>
-    <Output valueReference="123" dependencies="40"/>
-    <Output valueReference="124" dependencies="36 37 40"/>
-    <Output valueReference="125" dependencies="36 37 40"/>
-    <Output valueReference="126" dependencies="36 37 40"/>
-    <Output valueReference="127" dependencies="36 37 40"/>
-    <Output valueReference="128" dependencies="36 37 40"/>
-    <Output valueReference="129" dependencies="36 37 40"/>
-    <Output valueReference="130" dependencies="36 37 40"/>
-    <Output valueReference="131" dependencies="36 37 40"/>
-    <Output valueReference="132" dependencies="36 37 40"/>
-    <Output valueReference="133" dependencies="36 37 40"/>
-    <Output valueReference="134" dependencies="36 37 40"/>
-    <Output valueReference="135" dependencies="36 37 40"/>
-    <Output valueReference="136" dependencies="40"/>
-    <Output valueReference="137" dependencies="40"/>
-    <Output valueReference="138" dependencies="40"/>
-    <Output valueReference="139" dependencies="40"/>
-    <Output valueReference="140" dependencies="40"/>
-    <Output valueReference="141" dependencies="40"/>
-    <Output valueReference="142" dependencies="40"/>
-    <Output valueReference="143" dependencies="40"/>
-    <Output valueReference="144" dependencies="40"/>
-    <Output valueReference="145" dependencies="40"/>
-    <Output valueReference="146" dependencies="40"/>
-    <Output valueReference="147" dependencies="40"/>
-    <Output valueReference="148" dependencies="40"/>
-    <Output valueReference="149" dependencies="40"/>
-    <Output valueReference="150" dependencies="40"/>
-    <Output valueReference="151" dependencies="40"/>
-    <Output valueReference="152" dependencies="40"/>
-    <Output valueReference="153" dependencies="40"/>
-    <Output valueReference="154" dependencies="40"/>
-    <Output valueReference="155" dependencies="40"/>
-    <Output valueReference="156" dependencies="40"/>
+    <Output valueReference="100" dependencies="0 12 36 37 60"/>
+    <Output valueReference="101" dependencies="1 13 36 37 60"/>
+    <Output valueReference="102" dependencies="2 14 36 37 60"/>
+    <Output valueReference="103" dependencies="3 15 36 37 60"/>
+    <Output valueReference="104" dependencies="4 16 36 37 60"/>
+    <Output valueReference="105" dependencies="5 17 36 37 60"/>
+    <Output valueReference="106" dependencies="6 18 36 37 60"/>
+    <Output valueReference="107" dependencies="7 19 36 37 60"/>
+    <Output valueReference="108" dependencies="8 20 36 37 60"/>
+    <Output valueReference="109" dependencies="9 21 36 37 60"/>
+    <Output valueReference="110" dependencies="10 22 36 37 60"/>
+    <Output valueReference="111" dependencies="11 23 36 37 60"/>
+    <Output valueReference="112" dependencies="60"/>
+    <Output valueReference="113" dependencies="60"/>
+    <Output valueReference="114" dependencies="60"/>
+    <Output valueReference="115" dependencies="60"/>
+    <Output valueReference="116" dependencies="60"/>
+    <Output valueReference="117" dependencies="60"/>
+    <Output valueReference="118" dependencies="60"/>
+    <Output valueReference="119" dependencies="60"/>
+    <Output valueReference="120" dependencies="60"/>
+    <Output valueReference="121" dependencies="60"/>
+    <Output valueReference="122" dependencies="60"/>
+    <Output valueReference="123" dependencies="60"/>
+    <Output valueReference="124" dependencies="36 37 60"/>
+    <Output valueReference="125" dependencies="36 37 60"/>
+    <Output valueReference="126" dependencies="36 37 60"/>
+    <Output valueReference="127" dependencies="36 37 60"/>
+    <Output valueReference="128" dependencies="36 37 60"/>
+    <Output valueReference="129" dependencies="36 37 60"/>
+    <Output valueReference="130" dependencies="36 37 60"/>
+    <Output valueReference="131" dependencies="36 37 60"/>
+    <Output valueReference="132" dependencies="36 37 60"/>
+    <Output valueReference="133" dependencies="36 37 60"/>
+    <Output valueReference="134" dependencies="36 37 60"/>
+    <Output valueReference="135" dependencies="36 37 60"/>
+    <Output valueReference="136" dependencies="60"/>
+    <Output valueReference="137" dependencies="60"/>
+    <Output valueReference="138" dependencies="60"/>
+    <Output valueReference="139" dependencies="60"/>
+    <Output valueReference="140" dependencies="60"/>
+    <Output valueReference="141" dependencies="60"/>
+    <Output valueReference="142" dependencies="60"/>
+    <Output valueReference="143" dependencies="60"/>
+    <Output valueReference="144" dependencies="60"/>
+    <Output valueReference="145" dependencies="60"/>
+    <Output valueReference="146" dependencies="60"/>
+    <Output valueReference="147" dependencies="60"/>
+    <Output valueReference="148" dependencies="60"/>
+    <Output valueReference="149" dependencies="60"/>
+    <Output valueReference="150" dependencies="60"/>
+    <Output valueReference="151" dependencies="60"/>
+    <Output valueReference="152" dependencies="60"/>
+    <Output valueReference="153" dependencies="60"/>
+    <Output valueReference="154" dependencies="60"/>
+    <Output valueReference="155" dependencies="60"/>
+    <Output valueReference="156" dependencies="60"/>
     <InitialUnknown valueReference="100"/>
     <InitialUnknown valueReference="101"/>
     <InitialUnknown valueReference="102"/>

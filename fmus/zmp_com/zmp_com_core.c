@@ -224,7 +224,7 @@ static void sample(const ZcParams *p, ZcState *s, long long k, const ZcInputs *i
     const int h = s->head;
     const double zg = p->z_com_m / ZC_G;
     double zrx, zry, px, py, comx, comy, pelvis[3], fx[2], fz[2], ankle[6];
-    double q_now[ZC_N_JOINTS], q_next[ZC_N_JOINTS], sx = 0.0, sy = 0.0, ux, uy;
+    double q_now[ZC_N_JOINTS], q_next[ZC_N_JOINTS], sx = 0.0, sy = 0.0, ux, uy, zmx, zmy;
     int support, j, i;
     long long steps;
     ZcOutputs *o = &s->last;
@@ -290,9 +290,18 @@ static void sample(const ZcParams *p, ZcState *s, long long k, const ZcInputs *i
     cart_table(s->cx, ux);
     cart_table(s->cy, uy);
 
-    /* CoM modification (the measured ZMP of sample k acts from k+1 on) */
-    modify(s->dx, p->com_modification == 1 ? in->zmp_x - px : 0.0, p->kx, p->dcom_max_m);
-    modify(s->dy, p->com_modification == 1 ? in->zmp_y - py : 0.0, p->ky, p->dcom_max_m);
+    /* CoM modification (the measured ZMP of sample k acts from k+1 on); zmp_feet: the
+     * feet's F/T readings at the planned ankles of sample k */
+    zmx = in->zmp_x;
+    zmy = in->zmp_y;
+    if (p->zmp_feet == 1 && in->foot_force[0] + in->foot_force[1] > ZC_ZMP_FEET_MIN_N) {
+        const double fl = in->foot_force[0], fr = in->foot_force[1];
+        const double tot = in->foot_force[0] + in->foot_force[1];
+        zmx = (fl * (ankle[0] + in->foot_cop[0]) + fr * (ankle[1] + in->foot_cop[2])) / tot;
+        zmy = (fl * (ankle[2] + in->foot_cop[1]) + fr * (ankle[3] + in->foot_cop[3])) / tot;
+    }
+    modify(s->dx, p->com_modification == 1 ? zmx - px : 0.0, p->kx, p->dcom_max_m);
+    modify(s->dy, p->com_modification == 1 ? zmy - py : 0.0, p->ky, p->dcom_max_m);
 
     /* reference ring: the slot of sample k now holds sample k+N+1 */
     ref_at(p, s, k + n + 1, &s->bufx[h], &s->bufy[h]);

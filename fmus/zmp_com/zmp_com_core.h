@@ -29,6 +29,8 @@ typedef struct {
     double tau_meas[ZC_N_JOINTS]; /* joint torque sensors [N*m] (not used by this law) */
     double zmp_x;                 /* measured total ZMP, forward [m] */
     double zmp_y;                 /* measured total ZMP, left [m] */
+    double foot_force[ZC_N_LEGS]; /* foot F/T normal force [N] */
+    double foot_cop[4];           /* foot CoP relative to the ankle, foot frame (x_l, y_l, x_r, y_r) [m] */
     int mode;                     /* ZC_MODE_* */
 } ZcInputs;
 

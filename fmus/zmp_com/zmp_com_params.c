@@ -53,6 +53,7 @@ void zc_default_params(ZcParams *p)
     p->tau_max_knee = 120.0;
     p->tau_max_ankle = 120.0;
     p->tau_max_backdrive = 0.0;
+    p->zmp_feet = 0;
     p->ff_gain = 0.0;
     p->ff_total_mass_kg = 150.7;
     p->ff_thigh_kg = 14.6;
@@ -135,6 +136,7 @@ const char *zc_check_params(const ZcParams *p)
     if (!nonneg(p->tau_max_knee)) return "tau_max_knee must be finite and >= 0";
     if (!nonneg(p->tau_max_ankle)) return "tau_max_ankle must be finite and >= 0";
     if (!nonneg(p->tau_max_backdrive)) return "tau_max_backdrive must be finite and >= 0";
+    if (p->zmp_feet != 0 && p->zmp_feet != 1) return "zmp_feet must be 0 or 1";
     if (!in_range(p->ff_gain, 0.0, 2.0)) return "ff_gain must be finite and in [0, 2]";
     if (!in_range(p->ff_total_mass_kg, 0.0, 1e3))
         return "ff_total_mass_kg must be finite and in [0, 1000]";

@@ -13,6 +13,7 @@
 #define ZC_MAX_STEPS 100000   /* most steps of one walk plan */
 #define ZC_REACH_TOL_M 1e-9   /* hip-ankle distance slack before a target counts out of reach */
 #define ZC_SAMPLE_EPS 1e-6    /* slack of the sample index against round-off in t [samples] */
+#define ZC_ZMP_FEET_MIN_N 1.0 /* zmp_feet: below this total foot force the zmp inputs [N] */
 #define ZC_G 9.81             /* [m/s^2] (controller/lipm.py G) */
 #define ZC_PI 3.14159265358979323846
 
@@ -46,6 +47,7 @@ typedef struct {
     double kx[3];             /* K_x on [dx_zmp, dx_com, dx_com'] */
     double ky[3];             /* K_y */
     int com_modification;     /* 1 on, 0 off */
+    int zmp_feet;             /* measured ZMP: 0 the zmp inputs, 1 the feet at the plan */
     double dcom_max_m;        /* |dx|, |dy| bound [m] */
     /* squat */
     double squat_depth_m;     /* [m] */

@@ -10,9 +10,10 @@
  * and reads every start value back through the FMU.
  *
  * Value references (Float64 the same in FMI 2 and FMI 3): inputs q 0-11, qd 12-23,
- * tau_meas 24-35, zmp_x 36, zmp_y 37; outputs from 100 in zmp_com.py OUTPUTS order;
- * Real parameters 200-236.  Integers: FMI 2 mode 0, n_joints 1, n_steps 2, first_swing 3,
- * com_modification 4; FMI 3 the same + 40 (unique across types), time 1000.
+ * tau_meas 24-35, zmp_x 36, zmp_y 37, foot_force 38-39, foot_cop 40-43; outputs from 100
+ * in zmp_com.py OUTPUTS order; Real parameters 200-250.  Integers: FMI 2 mode 0, n_joints
+ * 1, n_steps 2, first_swing 3, com_modification 4, zmp_feet 5; FMI 3 the same + 60 (unique
+ * across types), time 1000.
  */
 #include <stddef.h>
 #include <stdio.h>
@@ -31,7 +32,7 @@
 #define STATE_MAGIC2 0x5A4D4332u
 #define STATE_MAGIC3 0x5A4D4333u
 
-#define VR3_INT_OFFSET 40u /* FMI 3 value reference of an integer = FMI 2 one + 40 */
+#define VR3_INT_OFFSET 60u /* FMI 3 value reference of an integer = FMI 2 one + 60 */
 #define VR3_TIME 1000u
 
 typedef struct {
@@ -56,6 +57,12 @@ static const FmuVarDef FLOAT_VARS[] = {
     VAR12(24, in.tau_meas, K_INPUT),
     VAR(36, in.zmp_x, K_INPUT),
     VAR(37, in.zmp_y, K_INPUT),
+    VAR(38, in.foot_force[0], K_INPUT),
+    VAR(39, in.foot_force[1], K_INPUT),
+    VAR(40, in.foot_cop[0], K_INPUT),
+    VAR(41, in.foot_cop[1], K_INPUT),
+    VAR(42, in.foot_cop[2], K_INPUT),
+    VAR(43, in.foot_cop[3], K_INPUT),
     VAR12(100, out.tau_cmd, K_OUTPUT),
     VAR12(112, out.q_ref, K_OUTPUT),
     VAR12(124, out.qd_ref, K_OUTPUT),
@@ -138,6 +145,7 @@ static const FmuVarDef INT_VARS[] = {
     IVAR(2u, p.n_steps, K_PARAM_FIXED),
     IVAR(3u, p.first_swing, K_PARAM_FIXED),
     IVAR(4u, p.com_modification, K_PARAM_TUNABLE),
+    IVAR(5u, p.zmp_feet, K_PARAM_TUNABLE),
 };
 #undef IVAR
 
@@ -200,6 +208,10 @@ static const char *int_value_problem(const FmuVarDef *v, int value, char *buf, s
     }
     if (field == offsetof(ModelData, p.com_modification) && value != 0 && value != 1) {
         snprintf(buf, size, "com_modification = %d is invalid (0 = off, 1 = on)", value);
+        return buf;
+    }
+    if (field == offsetof(ModelData, p.zmp_feet) && value != 0 && value != 1) {
+        snprintf(buf, size, "zmp_feet = %d is invalid (0 = zmp inputs, 1 = the feet)", value);
         return buf;
     }
     /* n_steps is range-checked with the other parameters at exit of initialisation */

@@ -37,12 +37,12 @@ from controller.zmp_com import (
 from cosim.errors import LoadError
 
 H = T_S
-VR_IN = list(range(38))  # q[0..11], qd[0..11], tau_meas[0..11], zmp_x, zmp_y
+VR_IN = list(range(44))  # q, qd, tau_meas (12 each), zmp_x, zmp_y, foot_force (2), foot_cop (4)
 VR_OUT = list(range(100, 157))  # zmp_com.OUTPUTS
 IS_INT = {f.name: isinstance(f.default, int) for f in fields(ZmpComParams)}
 VR_PARAM = {f.name: f.metadata["vr"] for f in fields(ZmpComParams)}
 VR2_INT = {"mode": 0, "n_joints": 1, **{k: v for k, v in VR_PARAM.items() if IS_INT[k]}}
-VR3_INT = {k: v + 40 for k, v in VR2_INT.items()}
+VR3_INT = {k: v + 60 for k, v in VR2_INT.items()}
 OUT_INDEX = {}  # output name -> index into VR_OUT
 for _name, _size, _, _ in zmp_com.OUTPUTS:
     for _i in range(_size):
@@ -121,8 +121,8 @@ class Slave:
         self.s.freeInstance()
 
 
-def _u(q, qd, zx=0.0, zy=0.0) -> list[float]:
-    return [*q, *qd, *([0.0] * 12), zx, zy]
+def _u(q, qd, zx=0.0, zy=0.0, feet=(0.0,) * 6) -> list[float]:
+    return [*q, *qd, *([0.0] * 12), zx, zy, *feet]
 
 
 def _run_ref(c: ZmpCom, n: int, zmp=None, mode=MODE_WALK) -> list:
@@ -152,7 +152,7 @@ def test_contract_and_validation(which, request):
     assert validate_fmu(str(fmu)) == []
     spec = check_controller(fmu, 12, {})
     assert spec.model_identifier == "zmp_com" and spec.n_joints == 12
-    assert spec.optional_inputs == ("zmp_x", "zmp_y", "mode")
+    assert spec.optional_inputs == ("foot_force", "foot_cop", "zmp_x", "zmp_y", "mode")
     assert spec.tau_cmd_vrs == tuple(range(100, 112))
     extra = {g.name for g in spec.extra_outputs}
     assert {"q_ref", "qd_ref", "zmp_ref_x", "com_ref_y", "com_cmd_x", "dcom_y", "support"} <= extra
@@ -179,7 +179,7 @@ def test_start_values_and_c_table_equal_python_defaults(which, request, tmp_path
     by_name = {v.name: v for v in md.modelVariables}
     defaults = ZmpComParams()
     s = Slave(fmu, tmp_path, "sv")
-    s.init({}, [0.0] * 38, MODE_STAND)
+    s.init({}, [0.0] * 44, MODE_STAND)
     for name in ZmpComParams.names():
         v = by_name[name]
         want = getattr(defaults, name)
@@ -191,7 +191,7 @@ def test_start_values_and_c_table_equal_python_defaults(which, request, tmp_path
         assert got == want, name
     assert s.get_i([s.ints["n_joints"]]) == [12]
     # inputs: the value reference of every element reaches its own field
-    u = [0.001 * (i + 1) for i in range(38)]
+    u = [0.001 * (i + 1) for i in range(44)]
     s.set_f(VR_IN, u)
     assert s.get_f(VR_IN) == u
     assert [by_name[n].valueReference for n in OUT_INDEX] == VR_OUT
@@ -223,9 +223,9 @@ def test_both_builds_equal_python_reference_bit_for_bit(fmu2, fmu3, tmp_path, ff
     # 5.5 s: walk from t0 with ZMP disturbances, stop request at 1.5 s (plan shortened),
     # 2 ms communication steps for 0.5 s, standing tilt (tunable CoM offsets), squat with
     # an early stop request, tunable kx0 and com_modification off, second walk; without and
-    # with the static feedforward (tunable: its gain changes at 4 s).
+    # with the static feedforward (tunable: its gain changes at 4 s) and the feet's ZMP.
     slaves = [Slave(fmu2, tmp_path, "b2"), Slave(fmu3, tmp_path, "b3")]
-    params = {**BIT_PARAMS, "ff_gain": ff_gain}
+    params = {**BIT_PARAMS, "ff_gain": ff_gain, "zmp_feet": 1 if ff_gain else 0}
     ref = ZmpCom(ZmpComParams(**params))
     q, qd = [0.0] * 12, [0.0] * 12
     for s in slaves:
@@ -255,10 +255,13 @@ def test_both_builds_equal_python_reference_bit_for_bit(fmu2, fmu3, tmp_path, ff
             ref.params = replace(ref.params, **tunable)
         zx = exp.zmp_plan_x + 0.004 * math.sin(7.0 * t) + (0.015 if 800 <= t_ms < 1000 else 0.0)
         zy = exp.zmp_plan_y - (0.01 if 1200 <= t_ms < 1300 else 0.0)
-        exp = ref.step(t, q, qd, None, zx, zy, mode)
+        # the feet's F/T readings (used with zmp_feet = 1; unloaded for 0.1 s: the inputs)
+        fl = 0.0 if 2600 <= t_ms < 2700 else 700.0 + 300.0 * math.sin(3.0 * t)
+        feet = (fl, fl * 0.5, 0.01 * math.sin(5.0 * t), -0.004, 0.02, 0.003 * math.cos(t))
+        exp = ref.step(t, q, qd, None, zx, zy, mode, feet=feet)
         flat = exp.flat()
         for s in slaves:
-            s.set_inputs(_u(q, qd, zx, zy), mode)
+            s.set_inputs(_u(q, qd, zx, zy, feet), mode)
             s.s.doStep(t, h_ms * H)
             for a, b in zip(s.outputs(), flat, strict=True):
                 if a != b:
@@ -419,7 +422,7 @@ def test_default_twenty_step_walk_in_the_fmu(fmu2, tmp_path):
     """The shipped default plan: 20 steps of 0.12 m, ends standing with the feet side by side
     at 2.28 m, all targets reachable, joint references inside the AutoLEE-II ROM table."""
     s = Slave(fmu2, tmp_path, "walk")
-    s.init({}, [0.0] * 38, MODE_WALK)
+    s.init({}, [0.0] * 44, MODE_WALK)
     lo = [1e9] * 12
     hi = [-1e9] * 12
     err = 0.0
@@ -681,7 +684,7 @@ def test_bad_parameter_is_rejected_naming_it(fmu3, tmp_path, name, value, messag
         ZmpComParams(**{name: value})
     s = Slave(fmu3, tmp_path, "bad")
     with pytest.raises(FMICallException, match="fmi3ExitInitializationMode"):
-        s.init({name: value}, [0.0] * 38, MODE_WALK)
+        s.init({name: value}, [0.0] * 44, MODE_WALK)
     assert s.log.records[-1] == f"fmi3ExitInitializationMode: {message}"
     s.s.freeInstance()
 
@@ -699,9 +702,9 @@ def test_bad_values_rejected_by_the_fmi2_build(fmu2, tmp_path, kind, name, value
     s = Slave(fmu2, tmp_path, "bad2")
     with pytest.raises(FMICallException):
         if kind == "init":
-            s.init({name: value}, [0.0] * 38, MODE_WALK)
+            s.init({name: value}, [0.0] * 44, MODE_WALK)
         else:
-            s.init({}, [0.0] * 38, MODE_WALK)
+            s.init({}, [0.0] * 44, MODE_WALK)
             if kind == "int":
                 s.set_i([s.ints[name]], [value])
             else:  # a tunable change in Step Mode is checked too
