@@ -33,6 +33,28 @@ friction zone (--friction-zone), and an IDEAL external trunk-pitch PD (--ideal k
 model's diagnostic input ``trunk_torque``): not physical, it measures what pitch moment the
 gait needs.  Results: docs/decisions.md, "CUHK-EXO walking trials with a patient-arm model".
 
+Round 2 options (all off by default; same doc section, "round 2"):
+
+* ``--propel kp kd goal`` (+ ``--propel-max``, ``--propel-mu``, ``--propel-phases``): ARM
+  PROPULSION, a planted crutch's shoulder torque turning its tip back ("pull yourself over the
+  crutches") on the COM error to the front ankle, <= r F_n (mu cos a + sin a) and
+  propel_max per arm;
+* ``--brake T``: the opposite sign in DLSP (tip forward, pitches the trunk forward), a
+  constant T per arm within the same friction bound (mu = ``--propel-mu``);
+* ``--gate u com max``: GAIT-EVENT GATE, the odom reference time is held at half-cycle
+  phase u of the DLSP until com_x >= front ankle + com (at most max s); the odom Python
+  reference is fed the held time (what the odom FMU would need: docs);
+* ``--front-knee deg``: the DLSP front knee yields (held flexed) until the COM passes;
+* ``--axial vpp`` (+ ``--vpp dx dy kp kd``, ``--push-max``): the crutch force aimed at a
+  point ahead of the hip, more push when the trunk tips back;
+* ``--kf-dlsp``, ``--push-dlsp``: the axial force law's gains in DLSP only;
+* model parameters without a model change: ``--ankle-min`` (plantar stop, deg),
+  ``--standing-lean`` (deg).
+
+Extra outputs: front_advance (front ankle advance per step), gate_held_s, peak shoulder /
+propulsion torque, peak tip |F_x| and |F_x| / F_n (also without the last second before a
+fall: tip_fx_mu_fn_before_fall = max |F_x|, max |F_x| / F_n, max F_n).
+
 Usage (one simulation at a time)::
 
     PYTHONPATH=. .venv/bin/python bench/cuhk_exo_walk.py --seconds 66 \
@@ -111,6 +133,50 @@ class ArmParams:
     hand_damping_force: float = 200.0  # axial = force, planted: hand damper (N s/m)
     friction_use: float = 0.3  # extra shoulder torque <= this * F_tip * L (tip friction)
     start_delay_s: float = 0.0  # walking starts after this standing time
+    # arm propulsion ("pull yourself over the crutches"): a planted crutch's shoulder torque
+    # that turns the crutch tip BACK relative to the trunk, the tip held by its friction, so
+    # the ground pushes the shoulder forward.  T = clip(kp (front ankle + goal - com_x) -
+    # kd com_vx, 0, max) per planted crutch, in DLSP (or all phases), limited to what a tip
+    # friction propel_mu can hold: T <= r F_n (mu cos a + sin a) (r shoulder -> tip, a the
+    # crutch angle, tip ahead positive).  Estimates: mu of a rubber tip 0.6-0.8, shoulder
+    # extension 30-60 N m per arm sustained.
+    propel_kp: float = 0.0  # N m/m
+    propel_kd: float = 0.0  # N m s/m
+    propel_goal_m: float = 0.0  # COM goal ahead of the front ankle
+    propel_max_Nm: float = 50.0
+    propel_mu: float = 0.6
+    propel_phases: str = "dlsp"  # "dlsp" | "all"
+    # gait-event gate: in DLSP at half-cycle phase u >= gate_u the odom reference time is
+    # held until com_x >= front ankle + gate_com_m (at most gate_max_s per DLSP)
+    gate_u: float = 0.0  # 0 = off
+    gate_com_m: float = -0.03
+    gate_max_s: float = 6.0
+    # axial = "vpp": each planted crutch's tip force is aimed at a point Q on the trunk
+    # (hip + (vpp_dx, vpp_dy), ground frame) -- ahead of the hip, so the push pitches the
+    # trunk FORWARD about the hip; magnitude P = push_fraction W + vpp_kp (pitch - desired)
+    # + vpp_kd pitch_rate (more push when the trunk tips back), clipped to [0, push_max];
+    # the arm realises it as an axial hand push plus the shoulder torque -(r x F), |.| <=
+    # propel_max_Nm, the direction clipped to |F_x| <= propel_mu F_y (tip friction)
+    # DLSP "brake" torque: a constant shoulder torque turning each planted crutch's tip
+    # FORWARD (pitches the trunk forward), <= r F_n (mu cos a - sin a) (tip friction, mu =
+    # propel_mu); with the hips holding the trunk pitch the hips must extend, which drives
+    # the pelvis forward (virtual work: F = T (1/l_leg - 1/r_crutch) per crutch)
+    brake_Nm: float = 0.0
+    kf_dlsp: float | None = None  # axial = force: kf_pitch in DLSP (walking); None = kf_pitch
+    push_dlsp: float | None = None  # push_fraction in DLSP (walking); None = push_fraction
+    vpp_dx: float = 0.15
+    vpp_dy: float = 0.0
+    vpp_kp: float = 2000.0  # N/rad
+    vpp_kd: float = 200.0  # N s/rad
+    # controller-side option: the FRONT knee yields in DLSP (held at front_knee_deg instead of
+    # the reference's extension to 0) until com_x >= front ankle + gate_com_m, so that the
+    # straight-knee triangle rear foot - hip - front foot lets the pelvis pass over the front
+    # foot; then back to the odom reference (the knee extends over the new stance foot)
+    front_knee_deg: float = 0.0  # 0 = off
+    front_knee_ramp_s: float = 0.5
+    front_knee_u0: float = 0.30  # of the half cycle (the swing foot has landed)
+    standing_lean_deg: float | None = None  # None: the yaml's (4 deg)
+    ankle_min_deg: float | None = None  # None: the yaml's plantarflexion stop (-10 deg)
     walk: bool = True
 
 
@@ -121,6 +187,13 @@ class Walker:
             params = replace(
                 params, contact=replace(params.contact, friction_zone_mps=arm.friction_zone_mps)
             )
+        if arm.standing_lean_deg is not None:
+            params = replace(
+                params,
+                crutches=replace(params.crutches, standing_lean_deg=arm.standing_lean_deg),
+            )
+        if arm.ankle_min_deg is not None:
+            params = replace(params, joints=replace(params.joints, ankle_min_deg=arm.ankle_min_deg))
         self.m = m = CuhkExo(params)
         m.initialize(0.0)
         self.arm = arm
@@ -151,6 +224,8 @@ class Walker:
         self.d_set = [self.d_hand, self.d_hand]
         self.a_land = [g["crutch"][0]["angle"], g["crutch"][1]["angle"]]
         self.g0 = g
+        self.t_prop = [0.0, 0.0]  # propulsion shoulder torque per crutch (tip back +)
+        self.t_shoulder = [0.0, 0.0]  # commanded shoulder spring torque k_s (set - rel)
 
     # -- geometry from the Exudyn state -------------------------------------------------
     def geometry(self):
@@ -163,7 +238,9 @@ class Walker:
         lx, ly = self.sh_local
         c, s = math.cos(tht), math.sin(tht)
         sh = (xt + c * lx - s * ly, yt + s * lx + c * ly)
-        out = {"pitch": tht, "pitch_rate": v[it + 2], "shoulder": sh, "crutch": []}
+        hy = -m._trunk_com
+        hip = (xt - s * hy, yt + c * hy)
+        out = {"pitch": tht, "pitch_rate": v[it + 2], "shoulder": sh, "hip": hip, "crutch": []}
         for cj in m._crutches:
             x, y, th = m._pose(q, cj["body"])
             c, s = math.cos(th), math.sin(th)
@@ -176,6 +253,12 @@ class Walker:
             my += mass * (m._ref[i + 1] + q[i + 1])
             mt += mass
         out["com_y"] = my / mt
+        mx = mvx = 0.0
+        for i, mass, _ in m._bodies:
+            mx += mass * (m._ref[i] + q[i])
+            mvx += mass * v[i]
+        out["com_x"] = mx / mt
+        out["com_vx"] = mvx / mt
         return out
 
     # -- the patient's arms -------------------------------------------------------------
@@ -199,7 +282,7 @@ class Walker:
         for j in range(2):  # the force law needs a soft hand damper while planted
             d = (
                 a.hand_damping_force
-                if a.axial == "force" and self.state[j] == "planted"
+                if a.axial in ("force", "vpp") and self.state[j] == "planted"
                 else self.d_hand
             )
             if d != self.d_set[j]:
@@ -253,17 +336,64 @@ class Walker:
             self.extra_raw[j] = extra
             lim = a.friction_use * fn[j] * self.L
             extra = max(-lim, min(lim, extra))
-            m.u[4 + j] = base + extra / self.k_sh
+            tp = 0.0
+            if (a.propel_kp or a.propel_kd) and a.walk and half_index >= 0:
+                if a.propel_phases == "all" or self.support == DLSP:
+                    tp = (
+                        a.propel_kp * (front_ankle_x + a.propel_goal_m - g["com_x"])
+                        - a.propel_kd * g["com_vx"]
+                    )
+                    tip = cj["tip"]
+                    r = math.hypot(tip[0] - sh[0], tip[1] - sh[1])
+                    ang = cj["angle"]
+                    flim = r * fn[j] * (a.propel_mu * math.cos(ang) + math.sin(ang))
+                    tp = max(0.0, min(a.propel_max_Nm, flim, tp))
+            if a.brake_Nm and a.walk and half_index >= 0 and self.support == DLSP:
+                tip = cj["tip"]
+                r = math.hypot(tip[0] - sh[0], tip[1] - sh[1])
+                ang = cj["angle"]
+                blim = r * fn[j] * (a.propel_mu * math.cos(ang) - math.sin(ang))
+                tp -= max(0.0, min(a.brake_Nm, blim))
+            self.t_prop[j] = tp
+            m.u[4 + j] = base + (extra - tp) / self.k_sh
+            if a.axial == "vpp":
+                hip = g["hip"]
+                tip = cj["tip"]
+                qx, qy = hip[0] + a.vpp_dx - tip[0], hip[1] + a.vpp_dy - tip[1]
+                ratio = max(-a.propel_mu, min(a.propel_mu, qx / qy))
+                nrm_q = math.hypot(ratio, 1.0)
+                ux, uy = ratio / nrm_q, 1.0 / nrm_q
+                p_f = (
+                    a.push_fraction * self.weight
+                    + a.vpp_kp * (g["pitch"] - pd)
+                    + a.vpp_kd * g["pitch_rate"]
+                )
+                p_f = max(0.0, min(a.push_max_fraction * self.weight, p_f))
+                fx, fy = p_f * ux, p_f * uy
+                rx, ry = tip[0] - sh[0], tip[1] - sh[1]
+                tau_c = -(rx * fy - ry * fx)
+                tau_c = max(-a.propel_max_Nm, min(a.propel_max_Nm, tau_c))
+                m.u[4 + j] = rel + tau_c / self.k_sh
+                e = (math.sin(cj["angle"]), -math.cos(cj["angle"]))  # top -> tip
+                f_ax = -(fx * e[0] + fy * e[1])  # compressive push along the crutch
+                cur = (cj["top"][0] - sh[0], cj["top"][1] - sh[1])
+                ax = cur[0] * e[0] + cur[1] * e[1] + max(0.0, f_ax) / self.k_hand
+                m.u[6 + 2 * j] = ax * e[0]
+                m.u[7 + 2 * j] = ax * e[1]
+                self.hold[j] = [m.u[6 + 2 * j], m.u[7 + 2 * j]]
+                self.f_push[j] = f_ax
+                self.t_shoulder[j] = tau_c
+                continue
+            self.t_shoulder[j] = self.k_sh * (m.u[4 + j] - rel)
             if a.axial == "force":
                 # the arm pushes along the crutch like a quadruped's front leg: less when the
                 # trunk pitches back (pitch > desired), more when it pitches forward
                 e = (math.sin(cj["angle"]), -math.cos(cj["angle"]))  # top -> tip
                 nrm = (-e[1], e[0])
-                f = (
-                    a.push_fraction * self.weight
-                    + a.kf_pitch * (pd - g["pitch"])
-                    - a.df_pitch * g["pitch_rate"]
-                )
+                in_dlsp = a.walk and half_index >= 0 and self.support == DLSP
+                kf = a.kf_dlsp if (in_dlsp and a.kf_dlsp is not None) else a.kf_pitch
+                pf = a.push_dlsp if (in_dlsp and a.push_dlsp is not None) else a.push_fraction
+                f = pf * self.weight + kf * (pd - g["pitch"]) - a.df_pitch * g["pitch_rate"]
                 if a.push_for_torque:  # push enough for the tip friction to hold the torque
                     f = max(f, abs(self.extra_raw[j]) / (a.friction_use * self.L))
                 f = max(0.0, min(a.push_max_fraction * self.weight, f))
@@ -311,13 +441,35 @@ def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=No
     half_u_prev = 0.0
     out = None
     walk_t0 = arm.start_delay_s
+    t_hold = 0.0  # gait-event gate: odom reference time held this long in total
+    gate_done = -1  # half index whose gate has opened
+    gate_held = {}  # half index -> held time
+    knee_half, knee_t0, knee_done = -1, 0.0, -1  # front-knee yield state
+    tip_bins = []  # per 0.1 s: max |F_x|, max |F_x| / F_y, max F_y of the crutch tips
+    stats.update(peak_tip_fx_N=0.0, peak_tip_mu=0.0, peak_shoulder_Nm=0.0, peak_prop_Nm=0.0)
     for k in range(n):
         t = k * H
         y = m.y
         q, qd = y[0:6], y[6:12]
         foot_x, crutch_x, cop_x = y[20:22], y[22], y[23]
         mode = MODE_WALK if (arm.walk and t >= walk_t0) else 0
-        out = ctl.step(t, q[:4], qd[:4], list(foot_x), crutch_x, cop_x, mode)
+        if arm.gate_u and mode == MODE_WALK:
+            tw_o = t - walk_t0 - t_hold
+            hi = math.floor(tw_o / per)
+            u_o = (tw_o - hi * per) / (2.0 * per)
+            if (
+                tw_o >= odom.ramp_s
+                and u_o >= arm.gate_u
+                and hi != gate_done
+                and gate_held.get(hi, 0.0) < arm.gate_max_s
+            ):
+                if y[24] >= max(foot_x) + arm.gate_com_m:
+                    gate_done = hi
+                else:
+                    t_hold += H
+                    gate_held[hi] = gate_held.get(hi, 0.0) + H
+        t_ctl = t - t_hold
+        out = ctl.step(t_ctl, q[:4], qd[:4], list(foot_x), crutch_x, cop_x, mode)
         tau = list(out[0:4])
         if arm.hip_offset_rad:  # a constant hip-flexion offset of the references (lean)
             for i in range(2):
@@ -372,10 +524,31 @@ def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=No
                     -odom.tau_max_hip, min(odom.tau_max_hip, tau[i] + odom.kp_hip * lean_phi)
                 )
             stats["lean_max"] = max(stats.get("lean_max", 0.0), lean_phi)
+        if arm.front_knee_deg and mode == MODE_WALK and int(out[13]) == DLSP:
+            tw_k = t - walk_t0 - t_hold
+            hi_k = math.floor(tw_k / per)
+            fr = max(range(2), key=lambda i: foot_x[i])
+            u_k = (tw_k - hi_k * per) / (2.0 * per)
+            if (
+                tw_k >= odom.ramp_s
+                and u_k >= arm.front_knee_u0
+                and y[24] < max(foot_x) + arm.gate_com_m
+                and hi_k != knee_done
+            ):
+                if knee_half != hi_k:
+                    knee_half, knee_t0 = hi_k, t
+                s_k = min(1.0, (t - knee_t0) / arm.front_knee_ramp_s)
+                ref = out[4 + 2 + fr]
+                tgt = ref + (max(ref, math.radians(arm.front_knee_deg)) - ref) * s_k
+                x = odom.kp_knee * (tgt - q[2 + fr]) - odom.kd_knee * qd[2 + fr]
+                tau[2 + fr] = max(-odom.tau_max_knee, min(odom.tau_max_knee, x))
+                stats["knee_hold_s"] = stats.get("knee_hold_s", 0.0) + H
+            elif knee_half == hi_k:
+                knee_done = hi_k
         m.u[0:4] = tau
         half_u_prev = 0.0 if mode != MODE_WALK else (out[12] if out[12] < 0.5 else out[12] - 0.5)
         phase, support = out[12], int(out[13])
-        tw = t - walk_t0
+        tw = t - walk_t0 - t_hold
         if mode == MODE_WALK:
             half_index = math.floor(tw / per)
             half_u = phase if phase < 0.5 else phase - 0.5
@@ -394,6 +567,19 @@ def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=No
             stats["peak_tau"][i] = max(stats["peak_tau"][i], abs(tau[i]))
             stats["peak_pow"][i] = max(stats["peak_pow"][i], abs(tau[i] * qd[i]))
         stats["com_min"] = min(stats["com_min"], g["com_y"])
+        for j in range(2):
+            stats["peak_shoulder_Nm"] = max(stats["peak_shoulder_Nm"], abs(w.t_shoulder[j]))
+            stats["peak_prop_Nm"] = max(stats["peak_prop_Nm"], abs(w.t_prop[j]))
+            fx, fy = m._crutches[j]["tip"].force()
+            if fy > 20.0:
+                stats["peak_tip_fx_N"] = max(stats["peak_tip_fx_N"], abs(fx))
+                stats["peak_tip_mu"] = max(stats["peak_tip_mu"], abs(fx) / fy)
+                b = int(t * 10.0)  # 0.1 s bins, to leave out the fall
+                while len(tip_bins) <= b:
+                    tip_bins.append([0.0, 0.0, 0.0])
+                tb = tip_bins[b]
+                tb[0], tb[1] = max(tb[0], abs(fx)), max(tb[1], abs(fx) / fy)
+                tb[2] = max(tb[2], fy)
         ph = 0 if support == DLSP else 1
         # could the planted crutches have given the ideal moment?  Rough bound: shoulder
         # torque <= 0.5 F L per loaded crutch (tip friction, mu 0.8 less the axial share)
@@ -430,6 +616,11 @@ def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=No
                     *[round(c, 3) for cj in g["crutch"] for c in cj["tip"]],
                     *[round(c, 3) for c in g["shoulder"]],
                     *[round(v, 3) for v in m.u[4:11]],
+                    round(g["com_x"], 4),
+                    *[round(v, 1) for v in w.t_prop],
+                    *[round(v, 1) for v in y[14:18]],
+                    *[round(math.degrees(v), 1) for v in y[4:6]],
+                    round(t_ctl, 3),
                 ]
             )
         if mode == MODE_WALK and half_index != last_half:
@@ -443,7 +634,7 @@ def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=No
                         f"t={t:6.2f} step {last_half + 1}: leg {'LR'[prev_swing]} "
                         f"step length {sl:+.3f} m, feet {foot_x[0]:+.3f} {foot_x[1]:+.3f},"
                         f" tips {crutch_x:+.3f}, pitch {math.degrees(g['pitch']):+.1f} deg,"
-                        f" com_y {g['com_y']:.3f}",
+                        f" com_y {g['com_y']:.3f} com_x {g['com_x']:+.3f}",
                         flush=True,
                     )
             last_half = half_index
@@ -461,6 +652,18 @@ def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=No
     sim_t = (k + 1) * H
     stats["ideal_over_cap_fraction"] = round(stats.pop("ideal_over_cap") / (k + 1), 3)
     steps_ok = sum(1 for s in stats["steps"] if s > 0.1)
+    fx_list = stats["front_x"]
+    stats["front_advance"] = [
+        round(fx_list[i + 1] - fx_list[i], 4) for i in range(len(fx_list) - 1)
+    ]
+    stats["gate_held_s"] = [round(v, 2) for v in gate_held.values()]
+    keep = tip_bins[: max(0, len(tip_bins) - 10)] if stats["fell_at"] else tip_bins
+    # the same peaks without the last second before a fall (the tips slide as it falls)
+    stats["tip_fx_mu_fn_before_fall"] = [
+        round(max((b[i] for b in keep), default=0.0), 3) for i in range(3)
+    ]
+    for key in ("peak_tip_fx_N", "peak_tip_mu", "peak_shoulder_Nm", "peak_prop_Nm"):
+        stats[key] = round(stats[key], 3)
     stats.update(
         sim_s=round(sim_t, 3),
         wall_s=round(wall, 1),
@@ -543,6 +746,37 @@ def main():
     ap.add_argument("--dlsp-pitch", type=float, default=None, help="deg")
     ap.add_argument("--dlsp-ramp", type=float, default=0.1)
     ap.add_argument("--tau-max", type=float, default=OdomParams.tau_max_hip)
+    ap.add_argument(
+        "--propel",
+        type=float,
+        nargs=3,
+        default=(0.0, 0.0, 0.0),
+        help="arm propulsion kp [N m/m] kd [N m s/m] goal [m ahead of the front ankle]",
+    )
+    ap.add_argument("--propel-max", type=float, default=ArmParams.propel_max_Nm)
+    ap.add_argument("--propel-mu", type=float, default=ArmParams.propel_mu)
+    ap.add_argument("--propel-phases", default=ArmParams.propel_phases)
+    ap.add_argument(
+        "--gate",
+        type=float,
+        nargs=3,
+        default=(0.0, ArmParams.gate_com_m, ArmParams.gate_max_s),
+        help="gait-event gate: u [of the half cycle], com ahead of front ankle [m], max [s]",
+    )
+    ap.add_argument(
+        "--vpp",
+        type=float,
+        nargs=4,
+        default=(ArmParams.vpp_dx, ArmParams.vpp_dy, ArmParams.vpp_kp, ArmParams.vpp_kd),
+        help="axial vpp: dx dy [m, aim point from the hip] kp [N/rad] kd [N s/rad]",
+    )
+    ap.add_argument("--push-max", type=float, default=ArmParams.push_max_fraction)
+    ap.add_argument("--standing-lean", type=float, default=None, help="deg (yaml: 4)")
+    ap.add_argument("--kf-dlsp", type=float, default=None)
+    ap.add_argument("--push-dlsp", type=float, default=None)
+    ap.add_argument("--brake", type=float, default=0.0, help="DLSP shoulder torque, N m")
+    ap.add_argument("--front-knee", type=float, default=0.0, help="deg, DLSP front knee")
+    ap.add_argument("--ankle-min", type=float, default=None, help="plantar stop, deg")
     ap.add_argument("--trace", default=None, help="write a 50 Hz trace (json) here")
     a = ap.parse_args()
     arm = ArmParams(
@@ -577,6 +811,26 @@ def main():
         lean_couple=a.lean_couple,
         windows=(tuple(a.windows[:2]), tuple(a.windows[2:])) if a.windows else ArmParams.windows,
         pitch_des_rad=None if a.pitch_des is None else math.radians(a.pitch_des),
+        propel_kp=a.propel[0],
+        propel_kd=a.propel[1],
+        propel_goal_m=a.propel[2],
+        propel_max_Nm=a.propel_max,
+        propel_mu=a.propel_mu,
+        propel_phases=a.propel_phases,
+        gate_u=a.gate[0],
+        gate_com_m=a.gate[1],
+        gate_max_s=a.gate[2],
+        ankle_min_deg=a.ankle_min,
+        front_knee_deg=a.front_knee,
+        brake_Nm=a.brake,
+        kf_dlsp=a.kf_dlsp,
+        push_dlsp=a.push_dlsp,
+        standing_lean_deg=a.standing_lean,
+        vpp_dx=a.vpp[0],
+        vpp_dy=a.vpp[1],
+        vpp_kp=a.vpp[2],
+        vpp_kd=a.vpp[3],
+        push_max_fraction=a.push_max,
     )
     odom = replace(
         OdomParams(),
