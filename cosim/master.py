@@ -99,7 +99,7 @@ from cosim.recorder_process import open_recorder
 from cosim.scenario import CanBusSpec, Scenario
 from electrical.system import ElectricalParams, ElectricalSystem
 
-# controller input -> mechanics output it is read from, where the names differ
+
 def controller_parameters(scenario: Scenario, mech, declared) -> dict[str, float | int]:
     """FMU parameter values: gait values from the scenario and the device model (for the
     parameters the FMU declares), overridden by the scenario's ``controller.parameters``."""

@@ -177,8 +177,9 @@ class AutoLee2:
     :func:`support_margin`), ``rom_margin`` (rad: the smallest distance of a joint angle
     inside its ROM_DEG range, negative beyond it), ``foot_cop`` (4: x_l, y_l, x_r, y_r, m:
     each foot's centre of pressure relative to its ankle centre in the foot frame, what the
-    F/T sensor between the foot plates gives; 0 for an unloaded foot).  ``initial_q``: the posture at t0 (12
-    joint angles, feet flat, e.g. the controller's first reference; :func:`initial_poses`).
+    F/T sensor between the foot plates gives; 0 for an unloaded foot).  ``initial_q``: the
+    posture at t0 (12 joint angles, feet flat, e.g. the controller's first reference;
+    :func:`initial_poses`).  ``hip_half_width_m``: the hip centres at y = +-this.
     ``exo_mass_scale`` scales every exoskeleton link mass (sensitivity studies, issue: +-10 %).
     ``rotor_inertia_kgm2`` (12): each drive's motor rotor reflected through its gear, J N^2,
     added to the inertia of the body after the joint about the joint axis.  That is an
