@@ -46,6 +46,7 @@ import zipfile
 from collections.abc import Callable, Mapping
 from ctypes import (
     POINTER,
+    addressof,
     byref,
     c_bool,
     c_char_p,
@@ -54,6 +55,7 @@ from ctypes import (
     c_size_t,
     c_uint,
     c_void_p,
+    cast,
 )
 from pathlib import Path
 from typing import Any
@@ -68,6 +70,7 @@ from controller.contract import (
 )
 from cosim.component import Port
 from cosim.errors import InitError, LoadError, StepError
+from cosim.native import fmu_step as native_fmu_step
 
 _STATUS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
 _LOG = logging.getLogger("controller.fmu")
@@ -213,6 +216,7 @@ class FmuController:
         self._cleanup = weakref.finalize(self, shutil.rmtree, self._tmpdir, True)
         self._fmu = None
         self._c: c_void_p | None = None
+        self._native = None  # the C step on the instance (_stepper), once instantiated
         self._initialized = False
         self._failed = False
         self._recent: collections.deque[str] = collections.deque(maxlen=8)
@@ -385,6 +389,7 @@ class FmuController:
                 what = "fmi3InstantiateCoSimulation" if self._v3 else "fmi2Instantiate"
                 raise InitError(f"{label}: {what} failed{last}") from err
             self._c = c_void_p(self._fmu.component)
+            self._native = self._stepper()
         self._failed = False
         self._mode_sent = None
         c = self._c
@@ -405,6 +410,56 @@ class FmuController:
             self._check(st, f"{v}ExitInitializationMode", t0, InitError)
         self._read_outputs(t0, InitError)
         self._initialized = True
+
+    def _stepper(self):
+        """The C twin of :meth:`step`'s FMI calls (cosim/native/fmu_step.c) on this instance
+        and the adapter's buffers, or None (no C helper: the ctypes calls below)."""
+        native = native_fmu_step()
+        if native is None:
+            return None
+
+        def a(x) -> int:
+            return cast(x, c_void_p).value
+
+        flags = ()
+        if self._v3:
+            flags = (addressof(self._evt), addressof(self._term), addressof(self._early),
+                     addressof(self._last_t))  # fmt: skip
+        return native.Stepper(
+            3 if self._v3 else 2,
+            a(self._xSetReal),
+            a(self._xDoStep),
+            a(self._xGetReal),
+            self._c.value,
+            addressof(self._vr_in),
+            addressof(self._buf_in),
+            self._n_real_in,
+            addressof(self._vr_out),
+            addressof(self._buf_out),
+            self._n_out,
+            flags,
+        )
+
+    def _native_failed(self, code: int, t: float) -> None:
+        """The error of a failed C step, as the ctypes path raises it."""
+        v3 = self._v3
+        if code == 3:
+            self._failed = True
+            raise StepError(
+                f"controller {self.name!r}: fmi3DoStep at t={t:.6f} s asked to "
+                f"{'terminate' if self._term.value else 'return early'}; exocosim steps "
+                "controllers with fixed communication steps only",
+                t=t,
+                component=self.name,
+            )
+        if code == 5:
+            self._nonfinite(t)
+        fn = {
+            1: "fmi3SetFloat64" if v3 else "fmi2SetReal",
+            2: "fmi3DoStep" if v3 else "fmi2DoStep",
+            4: "fmi3GetFloat64" if v3 else "fmi2GetReal",
+        }[code]
+        self._check(self._native.status, fn, t)
 
     def _write_parameter(self, pname: str, value: Any, t: float, exc: type[Exception]) -> None:
         ref = self.spec.parameters[pname]
@@ -473,8 +528,15 @@ class FmuController:
                 t=t,
                 component=self.name,
             )
-        c = self._c
         u = self.u
+        if self._native is not None:
+            if self._has_mode and u[-1] != self._mode_sent:  # Integer input: sent on change
+                self._write_mode(u[-1], t)
+            code = self._native.step(u, t, h, self.y)
+            if code:
+                self._native_failed(code, t)
+            return
+        c = self._c
         self._buf_in[:] = u[: self._n_real_in]
         self._t_c.value = t
         self._h_c.value = h
@@ -535,6 +597,7 @@ class FmuController:
             fmu.freeLibrary()
         finally:
             self._c = None
+            self._native = None
             self._initialized = False
             _routes.pop(self._env_key, None)
             self._cleanup()

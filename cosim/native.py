@@ -82,3 +82,9 @@ def can_frames() -> ModuleType | None:
 def joints() -> ModuleType | None:
     """The ``_joints`` extension (module docstring), or None: use the Python path."""
     return _module("joints")
+
+
+def fmu_step() -> ModuleType | None:
+    """The ``_fmu_step`` extension (cosim/native/fmu_step.c: a controller FMU's step in one
+    call), or None: use the ctypes path."""
+    return _module("fmu_step")

@@ -194,8 +194,10 @@ def test_a_step_is_one_set_one_do_step_one_get(ctrl):
     """DESIGN.md speed rule, as a structure (not a timing, which belongs in bench/: see
     bench/fmu_step_cost.py for the adapter against the raw C and ctypes floors): per step one
     SetReal of all inputs, one DoStep, one GetReal of all outputs, and the Integer mode input
-    only when it changes."""
+    only when it changes.  The ctypes path (the C step makes the same three calls: the test
+    below compares both)."""
     ctrl.initialize(0.0)
+    ctrl._native = None
     calls: dict[str, int] = {}
 
     def counted(name, fn):
@@ -284,3 +286,32 @@ def test_fmi3_errors_name_the_fmi3_function_and_the_fmu_message(pd_fmu3):
             c.step(0.001, 1e-3)
     finally:
         c.terminate()
+
+
+@pytest.mark.parametrize("which", ["pd_fmu", "pd_fmu3"])
+def test_the_c_step_equals_the_ctypes_step(which, request):
+    """cosim/native/fmu_step.c against the ctypes calls: the same outputs bit for bit over
+    inputs that change every step and a mode switch, FMI 2 and FMI 3."""
+    import random
+    import struct
+
+    fmu = request.getfixturevalue(which)
+    spec = check_controller(fmu, 2, {})
+    a, b = FmuController(spec, fmu, {}, name="c"), FmuController(spec, fmu, {}, name="py")
+    try:
+        a.initialize(0.0)
+        b.initialize(0.0)
+        if a._native is None:
+            pytest.skip("the C helper cannot be built here")
+        b._native = None
+        rng = random.Random(4)
+        for k in range(600):
+            row = [rng.uniform(-1.0, 1.0) for _ in range(8)] + [0.0 if 200 <= k < 300 else 1.0]
+            a.u[:] = row
+            b.u[:] = row
+            a.step(k * 1e-3, 1e-3)
+            b.step(k * 1e-3, 1e-3)
+            assert struct.pack("<7d", *a.y) == struct.pack("<7d", *b.y), k
+    finally:
+        a.terminate()
+        b.terminate()
