@@ -37,6 +37,7 @@ until the next command arrives (then it recovers at once; `DriveNode.timeouts` c
 
 from __future__ import annotations
 
+import functools
 import math
 import struct
 from collections.abc import Iterable, Sequence
@@ -261,12 +262,18 @@ def _frame(timestamp: float, arbitration_id: int, is_extended_id: bool, data) ->
 
     Passed by position (python-can's order: timestamp, arbitration_id, is_extended_id,
     is_remote_frame, is_error_frame, channel, dlc, data) with dlc = len(data), what the
-    keyword form computes: keyword parsing costs ~0.3 µs per frame, five frames per step.
-    tests/cosim/test_can_nodes_fast.py checks the two forms give equal messages.
+    keyword form computes: keyword parsing costs ~0.3 µs per frame, five frames per step
+    (and the C helper fills the slots without __init__: ``_frame_c``, ~0.9 µs less).
+    tests/cosim/test_can_nodes_fast.py checks the forms give equal messages.
     """
     return can.Message(
         timestamp, arbitration_id, is_extended_id, False, False, None, len(data), data
     )
+
+
+_frame_py = _frame
+if (_native := can_frames()) is not None:  # the same Message, built in C (can_frames.c)
+    _frame = functools.partial(_native.message, can.Message)
 
 
 class CanNode(Protocol):

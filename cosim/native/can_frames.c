@@ -661,7 +661,76 @@ static PyType_Slot codec_slots[] = {{Py_tp_init, codec_init},       {Py_tp_deall
 static PyType_Spec codec_spec = {"_can_frames.Codec", sizeof(Codec), 0, Py_TPFLAGS_DEFAULT,
                                  codec_slots};
 
+/* message(cls, timestamp, arbitration_id, is_extended_id, data: bytearray): a new
+ * ``cls`` (python-can Message) with the values ``cls(timestamp, arbitration_id,
+ * is_extended_id, False, False, None, len(data), data)`` gives (cosim/can_nodes.py _frame),
+ * its 12 slots filled directly (no __init__: ~0.9 us less per frame); a class without
+ * those member slots, or data that is not a bytearray, takes the call itself. */
+enum { M_TS, M_ID, M_EXT, M_RTR, M_ERR, M_CH, M_DLC, M_DATA, M_FD, M_RX, M_BRS, M_ESI, N_MSLOT };
+static const char *mslot_names[N_MSLOT] = {
+    "timestamp", "arbitration_id", "is_extended_id", "is_remote_frame", "is_error_frame",
+    "channel",   "dlc",            "data",           "is_fd",           "is_rx",
+    "bitrate_switch", "error_state_indicator"};
+static PyTypeObject *mslot_type;
+static Py_ssize_t mslot_off[N_MSLOT];
+
+static int learn_mslots(PyTypeObject *tp)
+{
+    Py_ssize_t off[N_MSLOT];
+    for (int i = 0; i < N_MSLOT; i++) {
+        PyObject *name = PyUnicode_InternFromString(mslot_names[i]);
+        if (name == NULL) return -1;
+        PyObject *d = _PyType_Lookup(tp, name); /* borrowed */
+        Py_DECREF(name);
+        if (d == NULL || !Py_IS_TYPE(d, &PyMemberDescr_Type)) return 0;
+        PyMemberDef *m = ((PyMemberDescrObject *)d)->d_member;
+        if (m->type != T_OBJECT_EX) return 0;
+        off[i] = m->offset;
+    }
+    memcpy(mslot_off, off, sizeof off);
+    mslot_type = tp;
+    return 1;
+}
+
+static PyObject *message(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    (void)mod;
+    if (nargs != 5 || !PyType_Check(args[0])) {
+        PyErr_SetString(PyExc_TypeError, "message(cls, timestamp, arbitration_id, ext, data)");
+        return NULL;
+    }
+    PyTypeObject *tp = (PyTypeObject *)args[0];
+    PyObject *data = args[4];
+    if (tp != mslot_type && learn_mslots(tp) < 0) return NULL;
+    if (tp != mslot_type || !PyByteArray_CheckExact(data) || !PyFloat_CheckExact(args[1]) ||
+        !PyLong_CheckExact(args[2]) || !PyBool_Check(args[3])) {
+        PyObject *dlc = PyLong_FromSsize_t(PyObject_Length(data));
+        if (dlc == NULL) return NULL;
+        PyObject *r = PyObject_CallFunctionObjArgs(args[0], args[1], args[2], args[3], Py_False,
+                                                   Py_False, Py_None, dlc, data, NULL);
+        Py_DECREF(dlc);
+        return r;
+    }
+    PyObject *msg = tp->tp_alloc(tp, 0);
+    if (msg == NULL) return NULL;
+    PyObject *dlc = PyLong_FromSsize_t(PyByteArray_GET_SIZE(data));
+    if (dlc == NULL) {
+        Py_DECREF(msg);
+        return NULL;
+    }
+    PyObject *v[N_MSLOT] = {args[1], args[2], args[3], Py_False, Py_False, Py_None,
+                            dlc,     data,    Py_False, Py_True, Py_False, Py_False};
+    for (int i = 0; i < N_MSLOT; i++) {
+        PyObject **slot = (PyObject **)((char *)msg + mslot_off[i]);
+        if (i != M_DLC) Py_INCREF(v[i]); /* dlc: the new reference moves in */
+        *slot = v[i];
+    }
+    return msg;
+}
+
 static PyMethodDef methods[] = {
+    {"message", (PyCFunction)(void (*)(void))message, METH_FASTCALL,
+     "a python-can Message for a data frame (see the source)"},
     {"msg_bits", (PyCFunction)msg_bits, METH_O, "bits of a frame (see the module source)"},
     {"push", (PyCFunction)(void (*)(void))push, METH_FASTCALL, "the fast mode's send"},
     {NULL, NULL, 0, NULL}};

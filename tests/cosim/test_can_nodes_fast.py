@@ -14,7 +14,7 @@ import can
 import pytest
 
 from cosim.can_db import dbc_text
-from cosim.can_nodes import CanRouter, FrameCodec, _frame, load_dbc
+from cosim.can_nodes import CanRouter, FrameCodec, _frame, _frame_py, load_dbc
 from cosim.native import can_frames
 
 MESSAGE_SLOTS = (
@@ -40,16 +40,22 @@ def db(request, tmp_path_factory):
     return load_dbc(path)
 
 
-def test_positional_frame_equals_keyword_message():
+@pytest.mark.parametrize("make", [_frame, _frame_py], ids=["frame", "python"])
+def test_positional_frame_equals_keyword_message(make):
+    # _frame: the C helper's Message when it builds (can_frames.c message), else _frame_py
     for ts, fid, ext, data in (
         (0.0014, 0x181, False, bytearray(b"\x01\x02\x03\x04\x05\x06\x07\x08")),
         (3.0, 0x080, False, bytearray()),
         (1e-9, 0x1ABCDEF, True, bytearray(b"\xff")),
+        (0.5, 0x10, False, b"\x01\x02"),  # not a bytearray: python-can's conversion
     ):
-        fast = _frame(ts, fid, ext, data)
+        fast = make(ts, fid, ext, data)
         ref = can.Message(timestamp=ts, arbitration_id=fid, is_extended_id=ext, data=data)
+        assert type(fast) is can.Message
         assert [getattr(fast, k) for k in MESSAGE_SLOTS] == [getattr(ref, k) for k in MESSAGE_SLOTS]
-        assert fast.data is data  # no copy, as with the keyword form
+        assert (fast.data is data) == isinstance(data, bytearray)  # no copy, as python-can
+        fast.timestamp = 1.0  # an ordinary, writable Message
+        assert fast.timestamp == 1.0 and fast.equals(ref, timestamp_delta=None)
 
 
 def test_struct_decode_equals_shift_and_mask(db):
