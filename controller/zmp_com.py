@@ -699,6 +699,20 @@ def plan_segment(pl: Plan, n: int) -> tuple[int, int, int]:
     return SEG_DOUBLE, k, r - pl.n_ss
 
 
+def gait_phase(pl: Plan, n: int) -> float:
+    """Phase in the stride (steps 2s and 2s+1: single, double, single, double support) at
+    plan sample n; 0 outside the strides whose two steps both end in a double support
+    (per-cycle metrics count a cycle from one wrap of the phase to the next)."""
+    kind, k, j = plan_segment(pl, n)
+    if kind != SEG_SINGLE and kind != SEG_DOUBLE:
+        return 0.0
+    if (k | 1) >= pl.n_eff - 1:  # the stride's second step is the last: no double support
+        return 0.0
+    per = pl.n_ss + pl.n_ds
+    r = j if kind == SEG_SINGLE else pl.n_ss + j
+    return float((k & 1) * per + r) / float(2 * per)
+
+
 def stand_zmp(p: ZmpComParams, origin_x: float) -> tuple[float, float]:
     """Reference ZMP standing with the feet side by side at origin_x."""
     return origin_x + p.sole_offset_x_m + p.com_offset_x_m, p.com_offset_y_m
@@ -831,6 +845,14 @@ OUTPUTS = (
     ("ankle_y", 2, "m", "commanded ankle centre, left"),
     ("ankle_z", 2, "m", "commanded ankle centre, up"),
     ("ik_clamped", 1, "1", "samples since initialisation with a leg target out of reach"),
+    (
+        "phase",
+        1,
+        "1",
+        "gait phase in the stride (two steps) of a walk, 0..1 from the first foot's lift-off; "
+        "0 outside complete strides (standing, transfers, a last stride without its double "
+        "support)",
+    ),
 )
 
 
@@ -859,6 +881,7 @@ class ZmpComOutput:
     ankle_y: tuple[float, float]
     ankle_z: tuple[float, float]
     ik_clamped: float
+    phase: float
 
     def flat(self) -> list[float]:
         """In FMU output order (value references 100 ...)."""
@@ -1069,6 +1092,7 @@ class ZmpCom:
             ankle_x=(ank[0], ank[1]),
             ankle_y=(ank[2], ank[3]),
             ankle_z=(ank[4], ank[5]),
+            phase=gait_phase(self.plan, k - self.walk_start) if self.state == STATE_WALK else 0.0,
         )
         if p.ff_gain != 0.0:  # static feedforward for the posture and load of sample k
             f, cops = support_load(p, self.sample_out)

@@ -10,8 +10,9 @@ cycle metrics.  Per completed cycle (a JSON record on the ``/cycles`` topic):
 - ``rmse_rad``: per joint, RMS of ``q_ref - q`` (when the controller publishes ``q_ref``);
 - ``energy_J``: chemical energy taken from the battery (difference of ``e_batt_J``);
 - ``distance_m``, ``step_length_m``, ``energy_per_m_J``: the distance walked during the
-  cycle (treadmill: the integral of the belt speed), half of it per step (two steps per
-  stride), and energy / distance -- only for devices that walk;
+  cycle (treadmill: the integral of the belt speed; overground: the change of the walker's
+  forward position, e.g. its COM), half of it per step (two steps per stride), and energy
+  / distance -- only for devices that walk;
 - ``cop_excursion_m``: per foot, the largest range of the centre of pressure over one
   stance (a contiguous interval with the foot loaded > ``LOADED_N``) that ended in the cycle,
   along the sole: on a treadmill the COP (measured relative to the hip) is taken in the belt
@@ -46,6 +47,7 @@ class CycleMetrics:
         speed: tuple[list, int] | None = None,
         feet: Sequence[tuple[tuple[list, int], tuple[list, int]]] = (),  # (fn, cop_x)
         foot_labels: Sequence[str] = (),
+        position: tuple[list, int] | None = None,  # overground: forward position [m]
     ):
         self.joints = tuple(joints)
         self._phase = phase
@@ -53,6 +55,7 @@ class CycleMetrics:
         self._q, self._q_ref = tuple(q), tuple(q_ref)
         self._e = e_batt
         self._speed = speed
+        self._position = position
         self._feet = tuple(feet)
         self._foot_labels = tuple(foot_labels)
         self.count = 0
@@ -69,6 +72,8 @@ class CycleMetrics:
         self._sq = [0.0] * len(self._q)
         self._samples = 0
         self._dist = 0.0
+        p = self._position
+        self._x0 = p[0][p[1]] if p is not None else 0.0
         self._cop_max = [None] * len(self._feet)  # largest stance excursion in the cycle
         self._e0 = self._e[0][self._e[1]]
 
@@ -137,7 +142,10 @@ class CycleMetrics:
             rec["rmse_rad"] = {
                 j: math.sqrt(s / self._samples) for j, s in zip(self.joints, self._sq, strict=True)
             }
-        if self._speed is not None:
+        if self._position is not None and self._speed is None:
+            p = self._position
+            self._dist = p[0][p[1]] - self._x0
+        if self._speed is not None or self._position is not None:
             rec["distance_m"] = self._dist
             rec["step_length_m"] = 0.5 * self._dist
             rec["energy_per_m_J"] = energy / self._dist if self._dist > 0.0 else None

@@ -440,6 +440,14 @@ class Master:
             feet = [
                 ((my, mo["foot_fn"].start + i), (my, mo["foot_cop_x"].start + i)) for i in (0, 1)
             ]
+        elif "foot_fz" in mo and "foot_zmp" in mo:  # 3D: per foot (x, y) of its CoP
+            feet = [
+                ((my, mo["foot_fz"].start + i), (my, mo["foot_zmp"].start + 2 * i)) for i in (0, 1)
+            ]
+        # overground (no belt): the distance walked from the model's COM, if it has one
+        position = None
+        if self._mi_belt is None and "com" in mo:
+            position = (my, mo["com"].start)
         return CycleMetrics(
             self.device.joints,
             phase=(cy, co["phase"].start),
@@ -451,6 +459,7 @@ class Master:
             speed=None if self._mi_belt is None else (self.mech.u, self._mi_belt),
             feet=feet,
             foot_labels=("l", "r") if feet else (),
+            position=position,
         )
 
     def _check_sources(self) -> list[list[tuple[str, list, int]]]:

@@ -1,6 +1,6 @@
 """Write the model and build descriptions of the zmp_com FMU from controller/zmp_com.py.
 
-The zmp_com FMU has 45 inputs, 57 outputs and 60 parameters; their names, value
+The zmp_com FMU has 45 inputs, 58 outputs and 60 parameters; their names, value
 references, units, start values, ranges and descriptions live once, in the Python reference
 (``INPUTS``, ``OUTPUTS``, ``ZmpComParams`` field metadata), and this script writes the four
 XML files of fmus/zmp_com/ from them (FMI 2.0 and 3.0 model descriptions, build

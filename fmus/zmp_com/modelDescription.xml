@@ -364,6 +364,9 @@
     <ScalarVariable name="ik_clamped" valueReference="156" causality="output" variability="discrete" initial="calculated" description="samples since initialisation with a leg target out of reach">
       <Real />
     </ScalarVariable>
+    <ScalarVariable name="phase" valueReference="157" causality="output" variability="discrete" initial="calculated" description="gait phase in the stride (two steps) of a walk, 0..1 from the first foot's lift-off; 0 outside complete strides (standing, transfers, a last stride without its double support)">
+      <Real />
+    </ScalarVariable>
     <ScalarVariable name="n_joints" valueReference="1" causality="parameter" variability="fixed" description="number of actuated joints (fixed: 12)">
       <Integer start="12" min="12" max="12"/>
     </ScalarVariable>
@@ -593,6 +596,7 @@
       <Unknown index="100" dependencies="45"/>
       <Unknown index="101" dependencies="45"/>
       <Unknown index="102" dependencies="45"/>
+      <Unknown index="103" dependencies="45"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="46" dependencies="1 13 37 38 45"/>
@@ -652,6 +656,7 @@
       <Unknown index="100" dependencies="45"/>
       <Unknown index="101" dependencies="45"/>
       <Unknown index="102" dependencies="45"/>
+      <Unknown index="103" dependencies="45"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

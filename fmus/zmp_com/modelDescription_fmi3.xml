@@ -155,6 +155,7 @@
     <Float64 name="ankle_z[0]" valueReference="154" causality="output" variability="continuous" initial="calculated" unit="m" description="commanded ankle centre, up (left leg)"/>
     <Float64 name="ankle_z[1]" valueReference="155" causality="output" variability="continuous" initial="calculated" unit="m" description="commanded ankle centre, up (right leg)"/>
     <Float64 name="ik_clamped" valueReference="156" causality="output" variability="discrete" initial="calculated" description="samples since initialisation with a leg target out of reach"/>
+    <Float64 name="phase" valueReference="157" causality="output" variability="discrete" initial="calculated" description="gait phase in the stride (two steps) of a walk, 0..1 from the first foot's lift-off; 0 outside complete strides (standing, transfers, a last stride without its double support)"/>
     <Int32 name="n_joints" valueReference="61" causality="parameter" variability="fixed" start="12" min="12" max="12" description="number of actuated joints (fixed: 12)"/>
     <Int32 name="n_steps" valueReference="62" causality="parameter" variability="fixed" start="20" min="1" max="100000" description="steps of one walk plan"/>
     <Int32 name="first_swing" valueReference="63" causality="parameter" variability="fixed" start="0" min="0" max="1" description="swing leg of the first step: 0 = left, 1 = right"/>
@@ -271,6 +272,7 @@
     <Output valueReference="154" dependencies="60"/>
     <Output valueReference="155" dependencies="60"/>
     <Output valueReference="156" dependencies="60"/>
+    <Output valueReference="157" dependencies="60"/>
     <InitialUnknown valueReference="100"/>
     <InitialUnknown valueReference="101"/>
     <InitialUnknown valueReference="102"/>
@@ -328,5 +330,6 @@
     <InitialUnknown valueReference="154"/>
     <InitialUnknown valueReference="155"/>
     <InitialUnknown valueReference="156"/>
+    <InitialUnknown valueReference="157"/>
   </ModelStructure>
 </fmiModelDescription>

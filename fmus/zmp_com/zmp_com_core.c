@@ -260,6 +260,7 @@ static void sample(const ZcParams *p, ZcState *s, long long k, const ZcInputs *i
     o->step_count = (double)steps;
     o->gait_state = (double)s->state;
     o->pelvis_z = pelvis[2];
+    o->phase = s->state == ZC_STATE_WALK ? zc_gait_phase(&s->plan, k - s->walk_start) : 0.0;
     for (i = 0; i < ZC_N_LEGS; i++) {
         o->ankle_x[i] = ankle[i];
         o->ankle_y[i] = ankle[2 + i];

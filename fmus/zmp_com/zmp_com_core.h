@@ -50,6 +50,7 @@ typedef struct {
     double pelvis_z;               /* commanded hip centre height [m] */
     double ankle_x[ZC_N_LEGS], ankle_y[ZC_N_LEGS], ankle_z[ZC_N_LEGS]; /* [m] */
     double ik_clamped;             /* samples with a leg target out of reach */
+    double phase;                  /* gait phase in a walk's stride, 0..1 */
 } ZcOutputs;
 
 typedef struct {

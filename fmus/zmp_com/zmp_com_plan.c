@@ -146,3 +146,14 @@ void zc_plan_feet(const ZcPlan *pl, const ZcParams *p, long long n, double x[2],
     *support = 0;
     *steps = kk;
 }
+
+double zc_gait_phase(const ZcPlan *pl, long long n)
+{
+    long long k, j, per, r;
+    const int kind = zc_plan_segment(pl, n, &k, &j);
+    if (kind != ZC_SEG_SINGLE && kind != ZC_SEG_DOUBLE) return 0.0;
+    if ((k | 1) >= pl->n_eff - 1) return 0.0; /* the stride's second step is the last */
+    per = pl->n_ss + pl->n_ds;
+    r = kind == ZC_SEG_SINGLE ? j : pl->n_ss + j;
+    return (double)((k & 1) * per + r) / (double)(2 * per);
+}

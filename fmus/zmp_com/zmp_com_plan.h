@@ -42,6 +42,10 @@ void zc_plan_zmp(const ZcPlan *pl, const ZcParams *p, long long n, double *zx, d
 void zc_plan_feet(const ZcPlan *pl, const ZcParams *p, long long n, double x[2], double z[2],
                   int *support, long long *steps);
 
+/* Phase in the stride (two steps) at plan sample n, 0 outside complete strides
+ * (zmp_com.py gait_phase). */
+double zc_gait_phase(const ZcPlan *pl, long long n);
+
 /* Lateral foot / hip offset of leg (0 left: +hip_half_width_m, 1 right: -) [m]. */
 double zc_leg_y(const ZcParams *p, int leg);
 

@@ -84,6 +84,7 @@ static const FmuVarDef FLOAT_VARS[] = {
     VAR2(152, out.ankle_y, K_OUTPUT),
     VAR2(154, out.ankle_z, K_OUTPUT),
     VAR(156, out.ik_clamped, K_OUTPUT),
+    VAR(157, out.phase, K_OUTPUT),
     VAR(200, p.step_length_m, K_PARAM_FIXED),
     VAR(201, p.hip_half_width_m, K_PARAM_FIXED),
     VAR(202, p.t_single_s, K_PARAM_FIXED),

@@ -38,7 +38,7 @@ from cosim.errors import LoadError
 
 H = T_S
 VR_IN = list(range(44))  # q, qd, tau_meas (12 each), zmp_x, zmp_y, foot_force (2), foot_cop (4)
-VR_OUT = list(range(100, 157))  # zmp_com.OUTPUTS
+VR_OUT = list(range(100, 158))  # zmp_com.OUTPUTS
 IS_INT = {f.name: isinstance(f.default, int) for f in fields(ZmpComParams)}
 VR_PARAM = {f.name: f.metadata["vr"] for f in fields(ZmpComParams)}
 VR2_INT = {"mode": 0, "n_joints": 1, **{k: v for k, v in VR_PARAM.items() if IS_INT[k]}}
@@ -428,11 +428,16 @@ def test_default_twenty_step_walk_in_the_fmu(fmu2, tmp_path):
     err = 0.0
     out = s.outputs()
     k = 0
+    wraps, phase, rising = 0, 0.0, True
     while True:
         zx, zy = out[OUT_INDEX["zmp_plan_x"]], out[OUT_INDEX["zmp_plan_y"]]
         s.set_f(VR_IN, _u(out[12:24], out[24:36], zx, zy))  # ideal joints: q = q_ref
         s.s.doStep(k * H, H)
         out = s.outputs()
+        ph = out[OUT_INDEX["phase"]]
+        wraps += phase - ph > 0.5  # a stride boundary (cosim/cycle_metrics.py's rule)
+        rising &= ph >= phase or phase - ph > 0.5
+        phase = ph
         for i in range(12):
             lo[i] = min(lo[i], out[12 + i])
             hi[i] = max(hi[i], out[12 + i])
@@ -442,6 +447,9 @@ def test_default_twenty_step_walk_in_the_fmu(fmu2, tmp_path):
             break
     s.close()
     assert 33000 < k < 34000  # lead-in 1.6 s + transfers 2 s + 20 x 1.5 s - 0.5 s
+    # 10 strides; the last one has no double support after its second step: 9 complete
+    # cycles, the phase rising in each, 0 at the end
+    assert wraps == 9 and rising and phase == 0.0
     assert out[OUT_INDEX["step_count"]] == 20.0 and out[OUT_INDEX["ik_clamped"]] == 0.0
     assert out[OUT_INDEX["ankle_x[0]"]] == out[OUT_INDEX["ankle_x[1]"]] == pytest.approx(2.28)
     assert err < 3e-3

@@ -72,3 +72,29 @@ def test_a_cycle_cut_by_a_restart_is_not_reported():
         if r := m.update(t, H):
             out.append(r)
     assert out == []  # 1.25 -> 2.5 s was cut at 2.0 s; the next wrap only starts a cycle
+
+
+def test_overground_distance_from_the_forward_position():
+    # no belt: the distance of a cycle is the change of the walker's position (its COM),
+    # whatever it does within the cycle (here a sway back and forth on top of 0.3 m/s)
+    sig = {k: [0.0, 0.0] for k in ("phase", "tau", "p", "e", "x")}
+    m = CycleMetrics(
+        ("a",),
+        phase=(sig["phase"], 0),
+        tau=[(sig["tau"], 0)],
+        power=[(sig["p"], 0)],
+        e_batt=(sig["e"], 0),
+        position=(sig["x"], 0),
+    )
+    records = []
+    for k in range(1, round(3.6 / H)):
+        t = k * H
+        sig["phase"][0] = (t / T) % 1.0
+        sig["e"][0] = 60.0 * t
+        sig["x"][0] = 0.3 * t + 0.02 * math.sin(2 * math.pi * t / T)
+        if r := m.update(t, H):
+            records.append(r)
+    (r,) = records
+    assert r["distance_m"] == pytest.approx(0.3 * T, abs=0.3 * H)
+    assert r["step_length_m"] == pytest.approx(0.15 * T, abs=0.3 * H)
+    assert r["energy_per_m_J"] == pytest.approx(60.0 / 0.3, rel=1e-3)
