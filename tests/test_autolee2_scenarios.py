@@ -51,30 +51,54 @@ def test_the_same_gains_squat_with_the_lightest_and_heaviest_wearer(wearer_kg, t
     assert all(v.ok for v in result.verdicts), [v.label for v in result.verdicts if not v.ok]
 
 
-def test_the_walk_scenario_walks_inside_its_checks(tmp_path):
-    # scenarios/autolee2_walk.yaml cut to 3 of its 20 steps (the whole walk: 35 s simulated,
-    # ~50 s wall; docs/decisions.md), its own checks with the step count to match
+def _short_walk(n: int, **update):
+    """scenarios/autolee2_walk.yaml cut to n of its 20 steps, the step check to match."""
     sc = load_scenario(SCENARIOS / "autolee2_walk.yaml")
-    n = 3
     params = {**sc.controller.parameters, "n_steps": n}
     checks = tuple(
         c.model_copy(update={"min": float(n)}) if c.name == "walked_20_steps" else c
         for c in sc.checks
     )
-    sc = sc.model_copy(
+    return sc.model_copy(
         update={
             "duration_s": 1.6 + 1.0 + n * 1.5 + 1.5,
             "controller": sc.controller.model_copy(update={"parameters": params}),
             "checks": checks,
+            **update,
         }
     )
-    result, run = _run(sc, tmp_path)
+
+
+def test_the_walk_scenario_walks_inside_its_checks(tmp_path):
+    # the whole walk: 35 s simulated, ~50 s wall (docs/decisions.md); here 3 of its steps
+    n = 3
+    result, run = _run(_short_walk(n), tmp_path)
     assert all(v.ok for v in result.verdicts), [v.label for v in result.verdicts if not v.ok]
     c = run.topics["contact"]
     # n steps of 12 cm, the last one beside the other foot: the body moved (n - 1) x 12 cm
     assert c.column("com_x")[-1] - c.column("com_x")[0] == pytest.approx((n - 1) * 0.12, abs=0.02)
     margin = min(v.value for v in result.verdicts if v.name == "zmp_in_support")
     assert margin >= 0.02
+
+
+def test_a_push_at_a_gait_phase_while_walking(tmp_path):
+    # zmp_com's gait phase arms phase-triggered events on the walking device: a 60 N
+    # lateral push on the waist for 0.2 s at 30 % of the first stride (the first single
+    # support); it fires in the step the phase passes 0.3 and the walk goes on
+    push = EventSpec(
+        at_s=0.0, at_phase=0.3, action="push", force_N=(0.0, 60.0, 0.0), duration_s=0.2
+    )
+    result, run = _run(_short_walk(3, events=(push,)), tmp_path)
+    fired = [d for _, d in run.json["/events"] if d.get("kind") == "push"]  # start, end
+    assert [d["force_N"] for d in fired] == [[0.0, 60.0, 0.0], [0.0, 0.0, 0.0]]
+    t_push = fired[0]["t_s"]
+    assert fired[1]["t_s"] == pytest.approx(t_push + 0.2)
+    k = run.topics["controller"]
+    ph = dict(zip(k.t_s, k.column("phase"), strict=True))
+    t_before = max(t for t in ph if t < t_push - 1e-9)
+    assert ph[t_before] < 0.3 <= ph[min(t for t in ph if t >= t_push - 1e-9)] + 0.01
+    by = {v.name: v for v in result.verdicts}
+    assert by["did_not_fall"].ok and by["walked_20_steps"].ok  # (the step count of 3)
 
 
 def test_a_lateral_tilt_moves_the_zmp_left_with_the_feet_still(tmp_path):
