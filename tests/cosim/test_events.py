@@ -40,8 +40,18 @@ def test_a_phase_triggered_event_fires_when_the_phase_is_reached(tmp_path):
     assert fired[0.55]["t_s"] == pytest.approx(2.5) and "at_phase" not in fired[0.55]
 
 
-def test_at_phase_needs_a_controller_with_a_phase_output(tmp_path):
-    sc = load_scenario(SCENARIOS / "autolee2_push.yaml")  # zmp_com publishes no gait phase
+def test_at_phase_needs_a_controller_with_a_phase_output(tmp_path, monkeypatch):
+    # every shipped controller publishes a gait phase: one without it (a user's FMU)
+    import cosim.master as master_module
+    from controller.fmu_adapter import FmuController
+
+    class NoPhase(FmuController):
+        def __init__(self, *a, **kw):
+            super().__init__(*a, **kw)
+            self.output_ports = tuple(p for p in self.output_ports if p.name != "phase")
+
+    monkeypatch.setattr(master_module, "FmuController", NoPhase)
+    sc = load_scenario(SCENARIOS / "autolee2_push.yaml")
     push = EventSpec(at_s=1.0, at_phase=0.2, action="push", force_N=(0, 100, 0), duration_s=0.1)
     sc = sc.model_copy(update={"events": (push,)})
     with pytest.raises(ConfigError, match=r"events\[0\]: at_phase needs a controller with a"):
