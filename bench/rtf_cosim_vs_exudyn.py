@@ -12,7 +12,9 @@
    builds it, ideal joint torques from the zmp_com Python reference (whose preview control
    costs ~20 us per step: part of "alone");
 1 and 2 alternate ``--repeats`` times; the best wall time of each gives the ratio (the
-machine's speed drifts by up to ~1.4x over minutes: the pairs show the spread);
+machine's speed drifts by up to ~1.8x over minutes: the pairs show the spread); the runs of
+1 time their mechanics' steps (one wrapper), which gives the cost of everything else per
+step without the instrumentation of 3;
 3. the co-simulation again with every component call timed, for µs per step per component
    (the timers add ~0.2 µs per call; 'master' is the remainder: wiring, routing, checks).
 
@@ -37,8 +39,13 @@ from mechanics.lipe_rig import LipeRigParams, LipeTreadmillRig
 
 
 def run_cosim(sc, out: Path, timers: dict | None = None) -> float:
+    """Wall time of a full co-simulation run; ``timers``: every component timed (the
+    instrumented run), else only the mechanics (``timers`` of one key, filled anyway when a
+    dict with the key "mechanics only" is passed: one wrapper, ~0.3 us per step)."""
     m = Master(sc, out)
-    if timers is not None:
+    if timers is not None and set(timers) == {"mechanics only"}:
+        m.mech.step = _timed(m.mech.step, "mechanics only", timers)
+    elif timers is not None:
         _instrument(m, timers)
     t0 = time.perf_counter()
     res = m.run(progress=False)
@@ -136,8 +143,11 @@ def main() -> None:
     walls_mech: list[float] = []
     with tempfile.TemporaryDirectory() as tmp:
         # alternated, so a change of the machine's speed during the run hits both sides
+        rest: list[float] = []  # co-sim wall minus its mechanics' (the rest of the chain)
         for _ in range(max(1, args.repeats)):
-            walls_full.append(run_cosim(sc, Path(tmp) / "full.mcap"))
+            mech = {"mechanics only": 0}
+            walls_full.append(run_cosim(sc, Path(tmp) / "full.mcap", mech))
+            rest.append(walls_full[-1] - mech["mechanics only"] / 1e9)
             walls_mech.append(run_exudyn_alone(sc))
         timers: dict[str, int] = defaultdict(int)
         wall_timed = run_cosim(sc, Path(tmp) / "timed.mcap", timers)
@@ -158,6 +168,10 @@ def main() -> None:
     print(
         f"ratio RTF(co-sim) / RTF(Exudyn alone) = {wall_mech / wall_full:.3f} (best / best); "
         f"per pair {' '.join(f'{r:.3f}' for r in pairs)}"
+    )
+    print(
+        f"co-simulation minus its mechanics (the rest of the chain, uninstrumented): best "
+        f"{min(rest) / n * 1e6:.1f} us/step; per run {' '.join(f'{r / n * 1e6:.1f}' for r in rest)}"
     )
     print(f"per component (instrumented run, wall {wall_timed:.2f} s):")
     total = wall_timed * 1e9
