@@ -654,8 +654,11 @@ class CanBus:
         # Python).  With a custom timing function the bus must call it, so no C then.
         native = None if self._custom_timing else can_frames()
         self._msg_bits = native.msg_bits if native is not None else None
+        # a new batch on the idle bus scheduled in C (fast mode; None: the Python scheduler)
+        self._schedule = native.schedule if native is not None and fidelity == "fast" else None
         self._batch = None  # fast mode's send in C, on _batch_msgs / _batch_key (kept lists)
-        self._hits_folded = 0  # fast mode: cache hits already in the per-id statistics
+        self._hits_folded = 0  # fast mode: replays already in the per-id statistics
+        self._miss_replays = 0  # replays of new patterns scheduled in C (not cache hits)
         self.cache_misses = 0  # fast mode: advances with a batch that ran the exact scheduler
         if fidelity == "fast" and corrupt is None:
             self.send = self._send_fast  # type: ignore[method-assign]
@@ -899,8 +902,17 @@ class CanBus:
                 self.cache_misses += 1
                 self._flush_batch()
             return self._advance_exact(t_ns)
-        p = self._patterns.get(tuple(key))
-        if p is None or now + p.last > t_ns:
+        pk = tuple(key)
+        p = self._patterns.get(pk)
+        if p is None and self._schedule is not None and not self.tec and not self.bus_off_until_ns:
+            p = self._scheduled(pk, msgs, now, t_ns)  # a new pattern, scheduled in C
+            if p is None:  # not delivered by t_ns: the Python scheduler (it learns nothing)
+                return self._learn(t_ns, True)
+            self.cache_misses += 1
+            self._miss_replays += 1
+            if len(self._dirty) > self._pattern_cache_size:  # one-off patterns: fold now
+                self._fold()
+        elif p is None or now + p.last > t_ns:
             return self._learn(t_ns, p is None)
         self._now_ns = t_ns
         out = msgs[:] if p.identity else [msgs[i] for i in p.order]
@@ -925,12 +937,35 @@ class CanBus:
             self.counted_misses += p.counted_misses
         if not p.unfolded:
             self._dirty.append(p)
-        p.unfolded += 1  # a cache hit
+        p.unfolded += 1  # a replay (a cache hit, or a new pattern: _miss_replays)
         self.delivered_ns = out_ns
         if self.listeners:
             for listen in self.listeners:
                 listen(out)
         return out
+
+    def _scheduled(self, pk: tuple, msgs: list, now: int, t_ns: int) -> _Pattern | None:
+        """The batch's schedule on the idle bus from the C scheduler (can_frames.c schedule:
+        the exact arbitration of `advance` for a batch with nothing in flight), stored as a
+        pattern while the cache has room; None if a frame would end after t_ns."""
+        r = self._schedule(
+            self._batch_key,
+            t_ns - now,
+            self._bit_ns,
+            self.bitrate_bps,
+            self.data_bitrate_bps or self.bitrate_bps,
+        )
+        if r is None:
+            return None
+        order, ends, bits, busy = r
+        latencies = [ends[j] - pk[3 * i] for j, i in enumerate(order)]
+        ids = [msgs[i].arbitration_id for i in order]
+        p = _Pattern(order, ends, bits, busy, latencies, ids, self._deadlines, self._counted)
+        if len(self._patterns) < self._pattern_cache_size and len({id(m) for m in msgs}) == len(
+            msgs
+        ):
+            self._patterns[pk] = p
+        return p
 
     def _flush_batch(self) -> None:
         """Hand the batch to the exact scheduler (send order -> sequence numbers)."""
@@ -974,7 +1009,7 @@ class CanBus:
     @property
     def cache_hits(self) -> int:
         """Fast mode: advances replayed from the pattern cache."""
-        return self._hits_folded + sum(p.unfolded for p in self._dirty)
+        return self._hits_folded + sum(p.unfolded for p in self._dirty) - self._miss_replays
 
     @property
     def cache_hit_rate(self) -> float:

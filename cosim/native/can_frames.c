@@ -728,7 +728,114 @@ static PyObject *message(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
     return msg;
 }
 
+/* schedule(key, limit, bit_ns, bitrate, data_rate): the exact arbitration of the fast
+ * mode's batch on an idle bus (cosim/can_bus.py CanBus.advance with nothing in flight, no
+ * error counters, no corruption).  ``key``: the batch list (t_off, arbitration key, bits)
+ * per frame in send order, bits an int (classic) or (nominal, data) (CAN FD); times relative
+ * to the bus time.  Every arbitration instant is max(bus free, earliest pending ready time);
+ * of the frames ready by then the lowest (key, send order) wins; a frame lasts its bits at
+ * bit_ns (or rounded up to the ns at bitrate), a CAN FD frame its nominal bits so and its
+ * data bits at data_rate.  Returns (order, ends, bits, busy) -- the batch index of each
+ * delivered frame, its delivery time, the bits and the busy time -- if every frame is
+ * delivered by ``limit``, else None (the caller runs the Python scheduler). */
+static long long dur_ns(long long bits, long long bit_ns, long long rate)
+{
+    return bit_ns ? bits * bit_ns : (bits * 1000000000LL + rate - 1) / rate;
+}
+
+static PyObject *schedule(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    (void)mod;
+    if (nargs != 5 || !PyList_Check(args[0])) {
+        PyErr_SetString(PyExc_TypeError, "schedule(key: list, limit, bit_ns, bitrate, data_rate)");
+        return NULL;
+    }
+    PyObject *key = args[0];
+    const long long limit = PyLong_AsLongLong(args[1]), bit_ns = PyLong_AsLongLong(args[2]);
+    const long long rate = PyLong_AsLongLong(args[3]), drate = PyLong_AsLongLong(args[4]);
+    if (PyErr_Occurred()) return NULL;
+    const Py_ssize_t n3 = PyList_GET_SIZE(key), n = n3 / 3;
+    if (n3 % 3 || n == 0 || n > 4096 || rate <= 0 || drate <= 0) Py_RETURN_NONE;
+    long long *t = PyMem_Malloc(sizeof(long long) * 5 * n);
+    unsigned long long *k = PyMem_Malloc(sizeof(unsigned long long) * n);
+    char *done = PyMem_Calloc(n, 1);
+    if (t == NULL || k == NULL || done == NULL) {
+        PyMem_Free(t), PyMem_Free(k), PyMem_Free(done);
+        return PyErr_NoMemory();
+    }
+    long long *d = t + n, *bits = t + 2 * n, *ord = t + 3 * n, *end = t + 4 * n;
+    PyObject *res = NULL;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        PyObject *b = PyList_GET_ITEM(key, 3 * i + 2);
+        t[i] = PyLong_AsLongLong(PyList_GET_ITEM(key, 3 * i));
+        k[i] = PyLong_AsUnsignedLongLong(PyList_GET_ITEM(key, 3 * i + 1));
+        if (PyTuple_Check(b) && PyTuple_GET_SIZE(b) == 2) { /* CAN FD: nominal, data */
+            const long long nb = PyLong_AsLongLong(PyTuple_GET_ITEM(b, 0));
+            const long long db = PyLong_AsLongLong(PyTuple_GET_ITEM(b, 1));
+            bits[i] = nb + db;
+            d[i] = dur_ns(nb, bit_ns, rate) + dur_ns(db, 0, drate);
+        } else {
+            bits[i] = PyLong_AsLongLong(b);
+            d[i] = dur_ns(bits[i], bit_ns, rate);
+        }
+        if (PyErr_Occurred()) goto out;
+        if (t[i] < 0) { /* sent before the bus time: not a batch of this advance */
+            res = Py_None;
+            Py_INCREF(res);
+            goto out;
+        }
+    }
+    long long free = 0, total_bits = 0, busy = 0;
+    for (Py_ssize_t m = 0; m < n; m++) {
+        long long first = -1;
+        for (Py_ssize_t i = 0; i < n; i++)
+            if (!done[i] && (first < 0 || t[i] < first)) first = t[i];
+        const long long start = first > free ? first : free;
+        if (start >= limit) { /* arbitration at the advance's end: not this advance */
+            res = Py_None;
+            Py_INCREF(res);
+            goto out;
+        }
+        Py_ssize_t w = -1;
+        for (Py_ssize_t i = 0; i < n; i++) /* lowest key, then send order */
+            if (!done[i] && t[i] <= start && (w < 0 || k[i] < k[w])) w = i;
+        const long long e = start + d[w];
+        if (e > limit) { /* still in transmission at the advance's end */
+            res = Py_None;
+            Py_INCREF(res);
+            goto out;
+        }
+        done[w] = 1;
+        ord[m] = w;
+        end[m] = e;
+        free = e;
+        total_bits += bits[w];
+        busy += d[w];
+    }
+    {
+        PyObject *o = PyTuple_New(n), *en = PyTuple_New(n);
+        if (o == NULL || en == NULL) {
+            Py_XDECREF(o), Py_XDECREF(en);
+            goto out;
+        }
+        for (Py_ssize_t m = 0; m < n; m++) {
+            PyTuple_SET_ITEM(o, m, PyLong_FromLongLong(ord[m]));
+            PyTuple_SET_ITEM(en, m, PyLong_FromLongLong(end[m]));
+        }
+        if (PyErr_Occurred()) {
+            Py_DECREF(o), Py_DECREF(en);
+            goto out;
+        }
+        res = Py_BuildValue("(NNLL)", o, en, total_bits, busy);
+    }
+out:
+    PyMem_Free(t), PyMem_Free(k), PyMem_Free(done);
+    return res;
+}
+
 static PyMethodDef methods[] = {
+    {"schedule", (PyCFunction)(void (*)(void))schedule, METH_FASTCALL,
+     "the exact schedule of a batch on an idle bus (see the source)"},
     {"message", (PyCFunction)(void (*)(void))message, METH_FASTCALL,
      "a python-can Message for a data frame (see the source)"},
     {"msg_bits", (PyCFunction)msg_bits, METH_O, "bits of a frame (see the module source)"},

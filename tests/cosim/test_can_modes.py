@@ -163,6 +163,8 @@ def test_random_traffic_fast_equals_exact(seed, bitrate_bps, data_bitrate_bps, r
     assert fast.deadline_misses == tw.exact.deadline_misses > 0  # some frames were late
     assert fast.cache_misses > 0  # new patterns, overload: the exact scheduler ran
     assert (fast.cache_hits > 0) == replays  # and cached schedules were replayed
+    if fast._schedule is not None:  # new patterns on an idle bus: scheduled in C (can_frames.c)
+        assert (fast._miss_replays > 0) == replays
 
 
 def test_a_full_pattern_cache_runs_new_patterns_exact():
