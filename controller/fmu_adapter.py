@@ -440,18 +440,21 @@ class FmuController:
             flags,
         )
 
+    def _early_return(self, t: float) -> None:
+        self._failed = True
+        raise StepError(
+            f"controller {self.name!r}: fmi3DoStep at t={t:.6f} s asked to "
+            f"{'terminate' if self._term.value else 'return early'}; exocosim steps "
+            "controllers with fixed communication steps only",
+            t=t,
+            component=self.name,
+        )
+
     def _native_failed(self, code: int, t: float) -> None:
         """The error of a failed C step, as the ctypes path raises it."""
         v3 = self._v3
         if code == 3:
-            self._failed = True
-            raise StepError(
-                f"controller {self.name!r}: fmi3DoStep at t={t:.6f} s asked to "
-                f"{'terminate' if self._term.value else 'return early'}; exocosim steps "
-                "controllers with fixed communication steps only",
-                t=t,
-                component=self.name,
-            )
+            self._early_return(t)
         if code == 5:
             self._nonfinite(t)
         fn = {
@@ -550,14 +553,7 @@ class FmuController:
             if st:
                 self._check(st, "fmi3DoStep", t)
             if self._term.value or self._early.value:
-                self._failed = True
-                raise StepError(
-                    f"controller {self.name!r}: fmi3DoStep at t={t:.6f} s asked to "
-                    f"{'terminate' if self._term.value else 'return early'}; exocosim steps "
-                    "controllers with fixed communication steps only",
-                    t=t,
-                    component=self.name,
-                )
+                self._early_return(t)
             st = self._xGetReal(c, self._vr_out, self._n_out_c, self._buf_out, self._n_out_c)
             if st:
                 self._check(st, "fmi3GetFloat64", t)
