@@ -510,11 +510,15 @@ def _rz(a: float) -> list[list[float]]:
 
 
 def _mm(a, b):
-    return [[sum(a[i][k] * b[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+    """3x3 product, each element summed left to right (as the C twin, zmp_com_ff.c)."""
+    return [
+        [a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j] for j in range(3)]
+        for i in range(3)
+    ]
 
 
 def _mv(a, v):
-    return [sum(a[i][k] * v[k] for k in range(3)) for i in range(3)]
+    return [a[i][0] * v[0] + a[i][1] * v[1] + a[i][2] * v[2] for i in range(3)]
 
 
 def leg_fk(
@@ -537,18 +541,6 @@ def leg_fk(
 # ------------------------------------------------------------------ static feedforward
 
 
-def _mul3(a, b):
-    """3x3 product, each element summed left to right (as the C twin)."""
-    return [
-        [a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j] for j in range(3)]
-        for i in range(3)
-    ]
-
-
-def _rot3(a, v):
-    return [a[i][0] * v[0] + a[i][1] * v[1] + a[i][2] * v[2] for i in range(3)]
-
-
 def static_leg_torques(q6, side: float, p: ZmpComParams, f_z: float, cop) -> list[float]:
     """Joint torques (HAA, HFE, HEE, KFE, AIE, ADP) that hold one leg in posture q6 (pelvis
     upright) under the weight of its links and a vertical ground reaction f_z [N] on the
@@ -564,30 +556,30 @@ def static_leg_torques(q6, side: float, p: ZmpComParams, f_z: float, cop) -> lis
     haa, hfe, hee, kfe, aie, adp = q6
     l1, l2 = p.thigh_length_m, p.shank_length_m
     r0 = _rz(side * hee)
-    r1 = _mul3(r0, _rx(side * haa))
-    rt = _mul3(r1, _ry(-hfe))
-    rs = _mul3(rt, _ry(kfe))
-    ra = _mul3(rs, _ry(-adp))
-    rf = _mul3(ra, _rx(side * aie))
-    knee = _rot3(rt, (0.0, 0.0, -l1))
-    d_s = _rot3(rs, (0.0, 0.0, -l2))
+    r1 = _mm(r0, _rx(side * haa))
+    rt = _mm(r1, _ry(-hfe))
+    rs = _mm(rt, _ry(kfe))
+    ra = _mm(rs, _ry(-adp))
+    rf = _mm(ra, _rx(side * aie))
+    knee = _mv(rt, (0.0, 0.0, -l1))
+    d_s = _mv(rs, (0.0, 0.0, -l2))
     ankle = [knee[0] + d_s[0], knee[1] + d_s[1], knee[2] + d_s[2]]
-    c_t = _rot3(rt, (0.0, 0.0, -p.ff_thigh_com * l1))
-    d_c = _rot3(rs, (0.0, 0.0, -p.ff_shank_com * l2))
+    c_t = _mv(rt, (0.0, 0.0, -p.ff_thigh_com * l1))
+    d_c = _mv(rs, (0.0, 0.0, -p.ff_shank_com * l2))
     c_s = [knee[0] + d_c[0], knee[1] + d_c[1], knee[2] + d_c[2]]
-    d_f = _rot3(rf, (p.ff_foot_com_x_m, 0.0, p.ff_foot_com_z_m))
+    d_f = _mv(rf, (p.ff_foot_com_x_m, 0.0, p.ff_foot_com_z_m))
     c_f = [ankle[0] + d_f[0], ankle[1] + d_f[1], ankle[2] + d_f[2]]
     hip = [0.0, 0.0, 0.0]
     # (axis, point, distal bodies as (mass, COM)), joints in HAA..ADP order
     m_t, m_s, m_a, m_f = p.ff_thigh_kg, p.ff_shank_kg, p.ff_ankle_kg, p.ff_foot_kg
     leg = ((m_t, c_t), (m_s, c_s), (m_a, ankle), (m_f, c_f))
     joints = (
-        (_rot3(r0, (side, 0.0, 0.0)), hip, leg),  # HAA
-        (_rot3(r1, (0.0, -1.0, 0.0)), hip, leg),  # HFE
+        (_mv(r0, (side, 0.0, 0.0)), hip, leg),  # HAA
+        (_mv(r1, (0.0, -1.0, 0.0)), hip, leg),  # HFE
         ((0.0, 0.0, side), hip, leg),  # HEE
-        (_rot3(rt, (0.0, 1.0, 0.0)), knee, leg[1:]),  # KFE
-        (_rot3(ra, (side, 0.0, 0.0)), ankle, leg[3:]),  # AIE
-        (_rot3(rs, (0.0, -1.0, 0.0)), ankle, leg[2:]),  # ADP
+        (_mv(rt, (0.0, 1.0, 0.0)), knee, leg[1:]),  # KFE
+        (_mv(ra, (side, 0.0, 0.0)), ankle, leg[3:]),  # AIE
+        (_mv(rs, (0.0, -1.0, 0.0)), ankle, leg[2:]),  # ADP
     )
     g = -G
     tau = [0.0] * 6
