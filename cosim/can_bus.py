@@ -494,7 +494,11 @@ class _Pattern:
         "unfolded",
     )
 
-    def __init__(self, order, ends, bits, busy, latencies, ids, deadlines, counted):
+    def __init__(self, key, msgs, order, ends, bits, busy, deadlines, counted):
+        """``key``: the batch's pattern (t_off, arbitration key, bits per frame, in send
+        order), ``msgs`` its frames; ``order`` / ``ends``: the schedule."""
+        latencies = [ends[j] - key[3 * i] for j, i in enumerate(order)]  # ready -> delivery
+        ids = [msgs[i].arbitration_id for i in order]
         self.order: tuple[int, ...] = order  # batch index of each delivered frame, in order
         self.identity = order == tuple(range(len(order)))  # delivered in send order
         self.frames = len(order)
@@ -957,10 +961,7 @@ class CanBus:
         )
         if r is None:
             return None
-        order, ends, bits, busy = r
-        latencies = [ends[j] - pk[3 * i] for j, i in enumerate(order)]
-        ids = [msgs[i].arbitration_id for i in order]
-        p = _Pattern(order, ends, bits, busy, latencies, ids, self._deadlines, self._counted)
+        p = _Pattern(pk, msgs, *r, self._deadlines, self._counted)
         if len(self._patterns) < self._pattern_cache_size and len({id(m) for m in msgs}) == len(
             msgs
         ):
@@ -991,16 +992,13 @@ class CanBus:
         index = {id(m): i for i, m in enumerate(msgs)}
         if len(index) != len(msgs):  # the same Message object twice in one batch
             return out
-        order = tuple(index[id(m)] for m in out)
-        ends = tuple(end - now for end in self.delivered_ns)
-        latencies = [ends[j] - pattern[3 * i] for j, i in enumerate(order)]
         self._patterns[pattern] = _Pattern(
-            order,
-            ends,
+            pattern,
+            msgs,
+            tuple(index[id(m)] for m in out),
+            tuple(end - now for end in self.delivered_ns),
             self.bits_transmitted - bits0,
             self._busy_done_ns - busy0,
-            latencies,
-            [m.arbitration_id for m in out],
             self._deadlines,
             self._counted,
         )

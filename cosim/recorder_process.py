@@ -156,26 +156,23 @@ class RecorderProcess:
         except EOFError:
             return f"the recorder process ended (exit code {self._proc.exitcode})"
 
-    def write(self, group_index: int, t_ns: int, values: list[float]) -> None:
-        """Record one sample of a group (``values``: a list the caller does not reuse)."""
+    def _add(self, op: tuple, messages: int) -> None:
         ops = self._ops
-        ops.append((_WRITE, group_index, t_ns, values))
-        self.messages_written += 1
+        ops.append(op)
+        self.messages_written += messages
         if len(ops) >= BATCH_OPS:
             self._flush()
 
+    def write(self, group_index: int, t_ns: int, values: list[float]) -> None:
+        """Record one sample of a group (``values``: a list the caller does not reuse)."""
+        self._add((_WRITE, group_index, t_ns, values), 1)
+
     def write_can(self, frames, offset_s: float) -> None:
         rows = frame_rows(frames)
-        self._ops.append((_FRAMES, rows, offset_s))
-        self.messages_written += len(rows)
-        if len(self._ops) >= BATCH_OPS:
-            self._flush()
+        self._add((_FRAMES, rows, offset_s), len(rows))
 
     def write_json(self, topic: str, t_ns: int, data: dict) -> None:
-        self._ops.append((_JSON, topic, t_ns, json.dumps(data).encode()))  # as it is now
-        self.messages_written += 1
-        if len(self._ops) >= BATCH_OPS:
-            self._flush()
+        self._add((_JSON, topic, t_ns, json.dumps(data).encode()), 1)  # serialised now
 
     def add_metadata(self, name: str, data: dict[str, str]) -> None:
         self._ops.append((_META, name, {k: str(v) for k, v in data.items()}))
