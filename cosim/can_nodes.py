@@ -272,8 +272,10 @@ def _frame(timestamp: float, arbitration_id: int, is_extended_id: bool, data) ->
 
 
 _frame_py = _frame
+_route = None  # CanRouter.deliver's loop in C (can_frames.c route)
 if (_native := can_frames()) is not None:  # the same Message, built in C (can_frames.c)
     _frame = functools.partial(_native.message, can.Message)
+    _route = _native.route
 
 
 class CanNode(Protocol):
@@ -555,6 +557,15 @@ class CanRouter:
     def deliver(self, frames: Sequence[can.Message], delivery_ns: Sequence[int]) -> None:
         """Hand each frame, with its delivery time [ns], to its receivers in order."""
         single = self._single
+        if (
+            _route is not None
+            and type(frames) is type(delivery_ns) is list
+            and len(frames) == len(delivery_ns)
+        ):  # the loop below in C (can_frames.c route)
+            nb, nu = _route(single, self._dispatch, self._broadcast, frames, delivery_ns)
+            self.broadcast += nb
+            self.unrouted += nu
+            return
         for msg, t_ns in zip(frames, delivery_ns, strict=True):
             fid = msg.arbitration_id
             h = single.get(fid)

@@ -26,6 +26,7 @@
  *       in the fast mode, ``fallback(msg, t_ns)`` for all it declines; ``send_fd`` marks the
  *       frame CAN FD with bit-rate switch first (CanBus.send_fd).
  *   Codec(...): FrameCodec's encode / decode (cosim/can_nodes.py), see below.
+ *   route(single, dispatch, broadcast, frames, delivery_ns): CanRouter.deliver's loop.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -833,6 +834,65 @@ out:
     return res;
 }
 
+/* route(single, dispatch, broadcast, frames, delivery_ns) -> (broadcast, unrouted):
+ * cosim/can_nodes.py CanRouter.deliver's loop -- per frame in order: its one receiver
+ * (``single``), else each of its receivers (``dispatch``), else counted as a broadcast id
+ * or as unrouted; returns the two counts for the router's counters. */
+static PyObject *route(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    (void)mod;
+    if (nargs != 5 || !PyDict_CheckExact(args[0]) || !PyDict_CheckExact(args[1]) ||
+        !PyAnySet_Check(args[2]) || !PyList_CheckExact(args[3]) || !PyList_CheckExact(args[4]) ||
+        PyList_GET_SIZE(args[3]) != PyList_GET_SIZE(args[4])) {
+        PyErr_SetString(PyExc_TypeError, "route(single: dict, dispatch: dict, broadcast: set, "
+                                         "frames: list, delivery_ns: list of equal length)");
+        return NULL;
+    }
+    PyObject *single = args[0], *dispatch = args[1], *bcast = args[2], *frames = args[3];
+    PyObject *ns = args[4];
+    long nb = 0, nu = 0;
+    const Py_ssize_t n = PyList_GET_SIZE(frames);
+    for (Py_ssize_t j = 0; j < n; j++) {
+        PyObject *m = PyList_GET_ITEM(frames, j), *fid, *h, *hs = NULL;
+        if (Py_TYPE(m) != slot_type) learn_slots(Py_TYPE(m));
+        if ((fid = get(m, A_ID)) == NULL) return NULL;
+        h = PyDict_GetItemWithError(single, fid); /* borrowed */
+        if (h == NULL && !PyErr_Occurred()) hs = PyDict_GetItemWithError(dispatch, fid);
+        if (h == NULL && hs == NULL) {
+            const int b = PyErr_Occurred() ? -1 : PySet_Contains(bcast, fid);
+            Py_DECREF(fid);
+            if (b < 0) return NULL;
+            if (b) nb++;
+            else nu++;
+            continue;
+        }
+        Py_DECREF(fid);
+        PyObject *seq = h != NULL ? NULL : PySequence_Fast(hs, "route: handlers");
+        if (h == NULL && seq == NULL) return NULL;
+        const Py_ssize_t nh = h != NULL ? 1 : PySequence_Fast_GET_SIZE(seq);
+        Py_INCREF(m);
+        PyObject *a[2] = {m, PyList_GET_ITEM(ns, j)};
+        Py_INCREF(a[1]);
+        for (Py_ssize_t k = 0; k < nh; k++) {
+            PyObject *f = h != NULL ? h : PySequence_Fast_GET_ITEM(seq, k);
+            Py_INCREF(f);
+            PyObject *r = PyObject_Vectorcall(f, a, 2, NULL);
+            Py_DECREF(f);
+            if (r == NULL) {
+                Py_DECREF(a[1]);
+                Py_DECREF(m);
+                Py_XDECREF(seq);
+                return NULL;
+            }
+            Py_DECREF(r);
+        }
+        Py_DECREF(a[1]);
+        Py_DECREF(m);
+        Py_XDECREF(seq);
+    }
+    return Py_BuildValue("(ll)", nb, nu);
+}
+
 static PyMethodDef methods[] = {
     {"schedule", (PyCFunction)(void (*)(void))schedule, METH_FASTCALL,
      "the exact schedule of a batch on an idle bus (see the source)"},
@@ -840,6 +900,8 @@ static PyMethodDef methods[] = {
      "a python-can Message for a data frame (see the source)"},
     {"msg_bits", (PyCFunction)msg_bits, METH_O, "bits of a frame (see the module source)"},
     {"push", (PyCFunction)(void (*)(void))push, METH_FASTCALL, "the fast mode's send"},
+    {"route", (PyCFunction)(void (*)(void))route, METH_FASTCALL,
+     "CanRouter.deliver's loop (see the source)"},
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_can_frames", NULL, -1, methods,

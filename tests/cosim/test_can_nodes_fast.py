@@ -128,7 +128,15 @@ def test_encode_equals_clamping_value_by_value(db, native):
         assert fast.saturations == ref.saturations
 
 
-def test_router_single_and_shared_receivers_in_order():
+@pytest.mark.parametrize("c_loop", [True, False], ids=["c", "python"])
+def test_router_single_and_shared_receivers_in_order(monkeypatch, c_loop):
+    """CanRouter.deliver: the loop in C (can_frames.c route) and the Python loop."""
+    import cosim.can_nodes as cn
+
+    if c_loop and cn._route is None:
+        pytest.skip("no C helpers")
+    if not c_loop:
+        monkeypatch.setattr(cn, "_route", None)
     got = []
 
     class Node:
@@ -139,10 +147,11 @@ def test_router_single_and_shared_receivers_in_order():
             got.append((self.name, msg.arbitration_id, t_ns))
 
     a, b = Node("a", (0x10, 0x20)), Node("b", (0x20,))
-    r = CanRouter([a, b])
-    frames = [_frame(0.0, fid, False, bytearray()) for fid in (0x20, 0x10, 0x30, 0x20)]
-    r.deliver(frames, [1, 2, 3, 4])
-    assert got == [("a", 0x20, 1), ("b", 0x20, 1), ("a", 0x10, 2), ("a", 0x20, 4), ("b", 0x20, 4)]
-    assert r.unrouted == 1
+    r = CanRouter([a, b], broadcast=(0x80,))
+    ids = (0x20, 0x80, 0x10, 0x30, 0x20, 0x80)
+    frames = [_frame(0.0, fid, False, bytearray()) for fid in ids]
+    r.deliver(frames, [1, 2, 3, 4, 5, 6])
+    assert got == [("a", 0x20, 1), ("b", 0x20, 1), ("a", 0x10, 3), ("a", 0x20, 5), ("b", 0x20, 5)]
+    assert (r.unrouted, r.broadcast) == (1, 2)
     with pytest.raises(ValueError):
         r.deliver(frames, [1, 2])
