@@ -14,6 +14,7 @@ import xml.etree.ElementTree as ET
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from cosim.native import observers
 from cosim.scenario import CheckSpec
 
 
@@ -44,58 +45,61 @@ class Verdict:
         return asdict(self)
 
 
-class _Reducer:
-    """One element's running reduction; ``add`` is the kind's own method (bound once, so the
-    per-step call does no dispatch on the kind: the checks read every element every step)."""
+# The reductions, one function per kind: (running value, sample) -> running value ("mean"
+# keeps the running sum).  Shared by the online observer and the offline evaluation.
+def _final(acc: float, v: float) -> float:
+    return v
 
-    __slots__ = ("kind", "acc", "n", "add")
+
+def _min(acc: float, v: float) -> float:
+    return v if v < acc or v != v else acc
+
+
+def _max(acc: float, v: float) -> float:
+    return v if v > acc or v != v else acc
+
+
+def _max_abs(acc: float, v: float) -> float:
+    a = abs(v)
+    return a if a > acc or v != v else acc
+
+
+def _sum(acc: float, v: float) -> float:
+    return acc + v
+
+
+# kind -> (code of cosim/native/observers.c check_add, start value, reduction)
+_KINDS = {
+    "final": (0, math.nan, _final),
+    "min": (1, math.inf, _min),
+    "max": (2, -math.inf, _max),
+    "max_abs": (3, 0.0, _max_abs),
+    "mean": (4, 0.0, _sum),
+}
+
+
+def _result(kind: str, acc: float, n: int) -> float:
+    if n == 0:
+        return math.nan
+    return acc / n if kind == "mean" else acc
+
+
+class _Reducer:
+    """One element's running reduction (the offline evaluation's)."""
+
+    __slots__ = ("kind", "acc", "n", "_f")
 
     def __init__(self, kind: str):
         self.kind = kind
         self.n = 0
-        self.acc = {
-            "final": math.nan,
-            "min": math.inf,
-            "max": -math.inf,
-            "max_abs": 0.0,
-            "mean": 0.0,
-        }[kind]
-        self.add = {
-            "final": self._final,
-            "min": self._min,
-            "max": self._max,
-            "max_abs": self._max_abs,
-            "mean": self._sum,
-        }[kind]
+        _, self.acc, self._f = _KINDS[kind]
 
-    def _final(self, v: float) -> None:
+    def add(self, v: float) -> None:
         self.n += 1
-        self.acc = v
-
-    def _min(self, v: float) -> None:
-        self.n += 1
-        if v < self.acc or v != v:
-            self.acc = v
-
-    def _max(self, v: float) -> None:
-        self.n += 1
-        if v > self.acc or v != v:
-            self.acc = v
-
-    def _max_abs(self, v: float) -> None:
-        self.n += 1
-        a = abs(v)
-        if a > self.acc or v != v:
-            self.acc = a
-
-    def _sum(self, v: float) -> None:
-        self.n += 1
-        self.acc += v
+        self.acc = self._f(self.acc, v)
 
     def value(self) -> float:
-        if self.n == 0:
-            return math.nan
-        return self.acc / self.n if self.kind == "mean" else self.acc
+        return _result(self.kind, self.acc, self.n)
 
 
 def judge(spec: CheckSpec, values: dict[str, float], samples: int) -> Verdict:
@@ -161,26 +165,37 @@ class CheckObserver:
         """``sources[i]`` lists (element name, value list, index) for ``specs[i]``."""
         self.specs = specs
         self._sources = sources
-        self._reducers = [
-            [_Reducer(s.reduce) for _ in src] for s, src in zip(specs, sources, strict=True)
-        ]
-        # one flat row per element: (after_s, the reducer's add, value list, index)
-        self._rows = [
-            (spec.after_s, red.add, values, idx)
-            for spec, reds, src in zip(specs, self._reducers, sources, strict=True)
-            for red, (_, values, idx) in zip(reds, src, strict=True)
-        ]
+        # one flat row per element: (after_s, kind code, value list, index), its running
+        # value and sample count in _acc / _n (lists: cosim/native/observers.c check_add
+        # updates them in place; the loop in `update` is its Python twin)
+        self._rows = tuple(
+            (float(spec.after_s), _KINDS[spec.reduce][0], values, idx)
+            for spec, src in zip(specs, sources, strict=True)
+            for _, values, idx in src
+        )
+        self._kinds = [spec.reduce for spec, src in zip(specs, sources, strict=True) for _ in src]
+        self._acc = [_KINDS[k][1] for k in self._kinds]
+        self._n = [0] * len(self._rows)
+        self._fns = tuple(_KINDS[k][2] for k in self._kinds)
 
     def update(self, t: float) -> None:
-        for after, add, values, idx in self._rows:
+        if _c is not None and _c.check_add(self._rows, self._acc, self._n, t):
+            return
+        acc, n = self._acc, self._n
+        for r, ((after, _, values, idx), f) in enumerate(zip(self._rows, self._fns, strict=True)):
             if t >= after:
-                add(values[idx])
+                acc[r] = f(acc[r], values[idx])
+                n[r] += 1
 
     def verdicts(self) -> list[Verdict]:
         out = []
-        for spec, reds, src in zip(self.specs, self._reducers, self._sources, strict=True):
-            vals = {name: r.value() for r, (name, _, _) in zip(reds, src, strict=True)}
-            out.append(judge(spec, vals, reds[0].n if reds else 0))
+        r = 0
+        for spec, src in zip(self.specs, self._sources, strict=True):
+            vals = {}
+            for k, (name, _, _) in enumerate(src):
+                vals[name] = _result(spec.reduce, self._acc[r + k], self._n[r + k])
+            out.append(judge(spec, vals, self._n[r] if src else 0))
+            r += len(src)
         return out
 
 
@@ -217,3 +232,6 @@ def write_junit(path: Path, verdicts: list[Verdict], suite: str) -> None:
             ET.SubElement(tc, "system-out").text = f"{v.label} {v.message}"
     path.parent.mkdir(parents=True, exist_ok=True)
     ET.ElementTree(ts).write(path, encoding="utf-8", xml_declaration=True)
+
+
+_c = observers()  # None: the Python loop

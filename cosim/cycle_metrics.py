@@ -28,6 +28,8 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+from cosim.native import observers
+
 LOADED_N = 20.0  # foot counted as loaded above this normal force [N]
 
 
@@ -76,6 +78,21 @@ class CycleMetrics:
         self._x0 = p[0][p[1]] if p is not None else 0.0
         self._cop_max = [None] * len(self._feet)  # largest stance excursion in the cycle
         self._e0 = self._e[0][self._e[1]]
+        # the accumulation below in C (cosim/native/observers.c cycle_add) on these lists
+        self._c_spec = (
+            self._tau,
+            self._power,
+            self._q,
+            self._q_ref,
+            self._speed,
+            self._feet,
+            self._pk_tau,
+            self._pk_pow,
+            self._sq,
+            self._stance,
+            self._cop_max,
+            LOADED_N,
+        )
 
     def restart(self) -> None:
         """Drop the cycle in progress (e.g. the accelerated endurance mode jumped)."""
@@ -93,6 +110,11 @@ class CycleMetrics:
             self._reset()
         if self._t0 is None:
             return out
+        if _c is not None:
+            r = _c.cycle_add(self._c_spec, h, self._samples, self._dist, self._belt)
+            if r is not None:  # None: a value that is not a float, the Python path decides
+                self._samples, self._dist, self._belt = r
+                return out
         for i, (y, j) in enumerate(self._tau):
             v = abs(y[j])
             if v > self._pk_tau[i]:
@@ -152,3 +174,6 @@ class CycleMetrics:
         if self._feet:
             rec["cop_excursion_m"] = dict(zip(self._foot_labels, self._cop_max, strict=True))
         return rec
+
+
+_c = observers()  # None: the Python loops

@@ -88,3 +88,9 @@ def fmu_step() -> ModuleType | None:
     """The ``_fmu_step`` extension (cosim/native/fmu_step.c: a controller FMU's step in one
     call), or None: use the ctypes path."""
     return _module("fmu_step")
+
+
+def observers() -> ModuleType | None:
+    """The ``_observers`` extension (cosim/native/observers.c: the per-step updates of the
+    cycle metrics and the online checks), or None: use the Python loops."""
+    return _module("observers")
