@@ -93,6 +93,7 @@ from cosim.ls_bus_controller import (
     is_ls_bus_fmu,
     ls_bus_parameters,
 )
+from cosim.native import wiring
 from cosim.progress import RunProgress
 from cosim.recorder import McapRecorder, SignalGroup
 from cosim.recorder_process import open_recorder
@@ -562,6 +563,7 @@ class Master:
             self.ctrl.u[self._ci_mode] = self.mode
         for comp in (self.mech, self.elec, self.ctrl):
             comp.initialize(0.0)
+        self._wire_plans()
         rec = open_recorder(  # in a child process where possible (cosim/recorder_process.py)
             self.result_path, self.groups, self._metadata(), sc.recording.chunk_size_bytes
         )
@@ -984,6 +986,34 @@ class Master:
             ),
         )
 
+    def _wire_plans(self) -> None:
+        """The element copies of `_step` between the components' port lists (steps 3, 6, 7)
+        as plans of (destination, index, source, index), built once the components are
+        initialised (their port lists are fixed from then on); `_copy` runs a plan, in C
+        (cosim/native/wiring.c) when every list is a plain list."""
+        cu, my, eu, ey, mu = self.ctrl.u, self.mech.y, self.elec.u, self.elec.y, self.mech.u
+        to_ctrl = []
+        for i, (q, qd, tm, j) in enumerate(self._board.feedback):  # decoded per joint
+            to_ctrl += [
+                (cu, self._ci_q + i, q, j),
+                (cu, self._ci_qd + i, qd, j),
+                (cu, self._ci_tm + i, tm, j),
+            ]
+        for c0, m0, size in self._ci_sensors:  # foot load cells, COP, ... (main board)
+            to_ctrl += [(cu, c0 + j, my, m0 + j) for j in range(size)]
+        self._to_ctrl = tuple(to_ctrl)
+        to_elec = []
+        for i in range(self.n):
+            to_elec += [
+                (eu, self._ei_qd + i, my, self._m_qd + i),
+                (eu, self._ei_q + i, my, self._m_q + i),
+            ]
+        self._to_elec = tuple(to_elec)
+        self._to_mech = tuple((mu, self._mi_tau + i, ey, self._e_tau + i) for i in range(self.n))
+        plans = (*self._to_ctrl, *self._to_elec, *self._to_mech)
+        lists = all(type(d) is list and type(s) is list for d, _, s, _ in plans)
+        self._copy = _c_copy if _c_copy is not None and lists else _copy
+
     def _step(self, k: int) -> None:
         """One communication step t = k*h -> t+h (numbered as in the module docstring)."""
         h, n = self.h, self.n
@@ -998,17 +1028,10 @@ class Master:
         # step count); decode into FMU inputs
         t_sample = t_ns + self.sample_ns
         self._deliver(t_sample, t_ns, count_late=True)
-        cu = ctrl.u
-        ci_q, ci_qd, ci_tm = self._ci_q, self._ci_qd, self._ci_tm
-        for i, (q, qd, tm, j) in enumerate(board.feedback):
-            cu[ci_q + i] = q[j]
-            cu[ci_qd + i] = qd[j]
-            cu[ci_tm + i] = tm[j]
-        for c0, m0, size in self._ci_sensors:  # foot load cells, COP, ... (main board)
-            for j in range(size):
-                cu[c0 + j] = mech_y[m0 + j]
+        copy = self._copy  # the element copies of _wire_plans
+        copy(self._to_ctrl)  # decoded q, qd, tau_meas per joint; the board's own sensors
         if self._ci_mode is not None:
-            cu[self._ci_mode] = self.mode
+            ctrl.u[self._ci_mode] = self.mode
         # 4. controller FMU
         ctrl.step(t, h)
         # 5. commands onto each drive's bus; drives apply what arrives before the step boundary
@@ -1027,16 +1050,13 @@ class Master:
                 if kind is not None:
                     self.can_events.append((t_edge, kind, {"drive": d.name}))
             eu[self._ei_tau + i] = d.tau_setpoint
-            eu[self._ei_qd + i] = mech_y[self._m_qd + i]
-            eu[self._ei_q + i] = mech_y[self._m_q + i]
+        copy(self._to_elec)  # the joints' q, qd from the mechanics
         # 6. electrical
         elec.step(t, h)
-        # 7. mechanics
-        mu = self.mech.u
-        for i in range(n):
-            mu[self._mi_tau + i] = elec.y[self._e_tau + i]
+        # 7. mechanics: the joint torques from the electrical model (harmonic drive output)
+        copy(self._to_mech)
         if self._mi_belt is not None:
-            mu[self._mi_belt] = self.belt_target * ramp(t, self.sc.gait.ramp_s)
+            self.mech.u[self._mi_belt] = self.belt_target * ramp(t, self.sc.gait.ramp_s)
         self.mech.step(t, h)
 
     def _record(self, rec: McapRecorder, t_ns: int) -> None:
@@ -1106,6 +1126,15 @@ class Master:
             round(t * 1e9),
             {"t_s": t, "kind": ev.action, "value": ev.value, **extra},
         )
+
+
+_c_copy = getattr(wiring(), "copy", None)  # None: no C helpers, the loop below
+
+
+def _copy(plan: tuple) -> None:
+    """Run a plan of `Master._wire_plans` (the Python twin of cosim/native/wiring.c copy)."""
+    for dst, i, src, j in plan:
+        dst[i] = src[j]
 
 
 def _gather_runs(src: list[tuple[object, int]]) -> list[tuple[object, object]]:

@@ -94,3 +94,9 @@ def observers() -> ModuleType | None:
     """The ``_observers`` extension (cosim/native/observers.c: the per-step updates of the
     cycle metrics and the online checks), or None: use the Python loops."""
     return _module("observers")
+
+
+def wiring() -> ModuleType | None:
+    """The ``_wiring`` extension (cosim/native/wiring.c: the master's port copies in one
+    call), or None: use the Python loop (cosim/master.py ``_copy``)."""
+    return _module("wiring")
