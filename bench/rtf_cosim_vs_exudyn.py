@@ -18,6 +18,9 @@ step without the instrumentation of 3;
 3. the co-simulation again with every component call timed, for µs per step per component
    (the timers add ~0.2 µs per call; 'master' is the remainder: wiring, routing, checks).
 
+The ratio is also given from the main thread's CPU time of the same runs (less sensitive to
+the virtual machine's stolen time: see ``CPU``).
+
 Reported as ratios measured in this one run (DESIGN.md: speed targets are benchmarks, not
 timed unit tests).  Interleave nothing else on the machine while it runs.
 """
@@ -37,6 +40,13 @@ from cosim.master import Master, controller_parameters
 from cosim.scenario import PROJECT_ROOT, load_scenario
 from mechanics.lipe_rig import LipeRigParams, LipeTreadmillRig
 
+# main-thread CPU seconds of each run, appended in call order by the run functions: on a
+# virtual machine whose host takes time away ("steal", up to 50 % here) wall times wander by
+# up to ~2x between runs; the simulating thread's CPU time wanders less (measured: pairs
+# 0.68-0.82 against 0.64-0.78 by wall time in one run).  Its ratio estimates the wall-clock
+# ratio of an uncontended machine (the recorder's child process runs on the other core).
+CPU: list[list[float]] = [[]]
+
 
 def run_cosim(sc, out: Path, timers: dict | None = None) -> float:
     """Wall time of a full co-simulation run; ``timers``: every component timed (the
@@ -47,10 +57,11 @@ def run_cosim(sc, out: Path, timers: dict | None = None) -> float:
         m.mech.step = _timed(m.mech.step, "mechanics only", timers)
     elif timers is not None:
         _instrument(m, timers)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     res = m.run(progress=False)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.thread_time() - c0
     assert res.status == "completed", res.error
+    CPU[-1].append(cpu)
     return wall
 
 
@@ -63,14 +74,15 @@ def run_autolee2_alone(sc) -> float:
     ctrl = ZmpCom(ZmpComParams(**params))
     mech.initialize(0.0)
     h, y, u, mode = sc.step_s, mech.y, mech.u, sc.controller.mode
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     for k in range(sc.n_steps):
         t = k * h
         out = ctrl.step(t, y[:12], y[12:24], None, y[30], y[31], mode, y[24:26] + y[48:52])
         u[:12] = out.tau_cmd
         mech.step(t, h)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.thread_time() - c0
     mech.terminate()
+    CPU[-1].append(cpu)
     return wall
 
 
@@ -87,15 +99,16 @@ def run_exudyn_alone(sc) -> float:
     rig.initialize(0.0)
     h = sc.step_s
     y, u = rig.y, rig.u
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     for k in range(sc.n_steps):
         t = k * h
         tau, _, _, _ = ctrl.step(t, [y[0], y[1]], [y[6], y[7]], [0.0, 0.0], 1)
         u[0], u[1] = tau[0], tau[1]
         u[2] = g.speed_mps * ramp(t, g.ramp_s)
         rig.step(t, h)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.thread_time() - c0
     rig.terminate()
+    CPU[-1].append(cpu)
     return wall
 
 
@@ -164,10 +177,18 @@ def main() -> None:
         f"Exudyn model alone : wall {wall_mech:8.2f} s  RTF {T / wall_mech:7.3f}  "
         f"{wall_mech / n * 1e6:7.1f} us/step"
     )
+    cpu = CPU[-1][: 2 * len(walls_full)]  # co-sim, alone, co-sim, alone, ...
+    cpu_full, cpu_mech = cpu[0::2], cpu[1::2]
     pairs = sorted(m / f for f, m in zip(walls_full, walls_mech, strict=True))
     print(
         f"ratio RTF(co-sim) / RTF(Exudyn alone) = {wall_mech / wall_full:.3f} (best / best); "
         f"per pair {' '.join(f'{r:.3f}' for r in pairs)}"
+    )
+    cpairs = sorted(m / f for f, m in zip(cpu_full, cpu_mech, strict=True))
+    print(
+        f"main-thread CPU time: co-sim {min(cpu_full) / n * 1e6:.1f} us/step, alone "
+        f"{min(cpu_mech) / n * 1e6:.1f} us/step, ratio {min(cpu_mech) / min(cpu_full):.3f} "
+        f"(best / best); per pair {' '.join(f'{r:.3f}' for r in cpairs)}"
     )
     print(
         f"co-simulation minus its mechanics (the rest of the chain, uninstrumented): best "

@@ -574,6 +574,68 @@ class CanBus:
     Python above.
     """
 
+    # slots: the C twin of the fast mode's cache hit (can_frames.c replay) reads and writes
+    # these by offset; the instance dict keeps the rest (the fast mode's send / advance)
+    __slots__ = (
+        "_batch",
+        "_batch_key",
+        "_batch_msgs",
+        "_bit_ns",
+        "_bits0",
+        "_busy_done_ns",
+        "_corrupt",
+        "_counted",
+        "_custom_timing",
+        "_deadlines",
+        "_dirty",
+        "_frame_bits",
+        "_frames_by_id",
+        "_free_ns",
+        "_future",
+        "_head8",
+        "_hits_folded",
+        "_idle",
+        "_max_latency_ns",
+        "_min_latency_ns",
+        "_miss_replays",
+        "_misses_by_id",
+        "_msg_bits",
+        "_now_ns",
+        "_pattern_cache_size",
+        "_patterns",
+        "_ready",
+        "_replay",
+        "_schedule",
+        "_sender_of",
+        "_seq",
+        "_start_ns",
+        "_sum_latency_ns",
+        "_tx",
+        "_win_bits0",
+        "_win_busy0_ns",
+        "_win_frames0",
+        "_win_max_latency_ns",
+        "_win_misses0",
+        "_win_start_ns",
+        "bitrate_bps",
+        "bits_transmitted",
+        "bus_off_until_ns",
+        "cache_misses",
+        "counted_misses",
+        "data_bitrate_bps",
+        "deadline_misses",
+        "delivered_ns",
+        "error_frames",
+        "events",
+        "fidelity",
+        "frames_delivered",
+        "frames_discarded",
+        "listeners",
+        "name",
+        "tec",
+        "__dict__",
+    )
+
     def __init__(
         self,
         bitrate_bps: int = 1_000_000,
@@ -660,6 +722,7 @@ class CanBus:
         self._msg_bits = native.msg_bits if native is not None else None
         # a new batch on the idle bus scheduled in C (fast mode; None: the Python scheduler)
         self._schedule = native.schedule if native is not None and fidelity == "fast" else None
+        self._replay = native.replay if native is not None and fidelity == "fast" else None
         self._batch = None  # fast mode's send in C, on _batch_msgs / _batch_key (kept lists)
         self._hits_folded = 0  # fast mode: replays already in the per-id statistics
         self._miss_replays = 0  # replays of new patterns scheduled in C (not cache hits)
@@ -895,6 +958,8 @@ class CanBus:
 
     def _advance_fast(self, t_ns: int) -> list[can.Message]:
         """`advance` of the fast mode: replay a cached pattern, else the exact scheduler."""
+        if self._replay is not None and (out := self._replay(self, t_ns)) is not None:
+            return out  # a cache hit, replayed in C (the statements below from "self._now_ns")
         now = self._now_ns
         if t_ns < now:
             raise ValueError(f"{self.name}: advance to {t_ns} ns is before {now} ns")

@@ -84,6 +84,23 @@ class FrameCodec:
     `saturations`), rejects NaN (ValueError).  Decoding fills a caller-owned list, no dicts.
     """
 
+    # slots for the C twins (can_frames.c); encode / decode, the C Codec's, in the dict
+    __slots__ = (
+        "_limits",
+        "_pack",
+        "_specs",
+        "_struct",
+        "_struct_dec",
+        "compiled",
+        "frame_id",
+        "is_extended",
+        "length",
+        "message",
+        "saturations",
+        "signal_names",
+        "__dict__",
+    )
+
     def __init__(self, message: DbcMessage, native: bool = True):
         self.message = message
         self.frame_id: int = message.frame_id
@@ -273,9 +290,11 @@ def _frame(timestamp: float, arbitration_id: int, is_extended_id: bool, data) ->
 
 _frame_py = _frame
 _route = None  # CanRouter.deliver's loop in C (can_frames.c route)
+_c_nodes = None  # the nodes' per-frame methods in C (can_frames.c; None: the Python ones)
 if (_native := can_frames()) is not None:  # the same Message, built in C (can_frames.c)
     _frame = functools.partial(_native.message, can.Message)
     _route = _native.route
+    _c_nodes = _native
 
 
 class CanNode(Protocol):
@@ -295,6 +314,34 @@ class DriveNode:
     else 0.0 (and 0.0, disabled, until the first command).  ``tau_setpoint_received`` keeps
     the last received value regardless.
     """
+
+    # slots: the C twins of the per-frame methods (can_frames.c) use them by offset
+    __slots__ = (
+        "_cmd",
+        "_cmd_idx",
+        "_cmd_values",
+        "_fb",
+        "_fb_idx",
+        "_fb_values",
+        "armed_ns",
+        "command_timeout_ns",
+        "commands_received",
+        "counter_errors",
+        "enabled",
+        "fault",
+        "hold_on_timeout",
+        "joint_index",
+        "last_command_ns",
+        "last_counter",
+        "name",
+        "node_id",
+        "rx_errors",
+        "rx_ids",
+        "tau_setpoint_received",
+        "timed_out",
+        "timeouts",
+        "__dict__",
+    )
 
     def __init__(
         self,
@@ -324,6 +371,8 @@ class DriveNode:
             raise ConfigError(f"{self.name}: timeout_policy must be 'zero' or 'hold'")
         self.hold_on_timeout = timeout_policy == "hold"
         self.reset()
+        if _c_nodes is not None:  # on_frame's statements in C (can_frames.c drive_command_in)
+            self.on_frame = functools.partial(_c_nodes.drive_command_in, self)
 
     def reset(self) -> None:
         """Back to the power-on state: disabled, zero setpoint, no command seen."""
@@ -380,6 +429,13 @@ class DriveNode:
         self, q: float, qd: float, tau_meas: float, winding_temp_degC: float, t_ns: int
     ) -> can.Message:
         """Feedback frame sampled at t_ns (checks the command timeout first for the status)."""
+        if _c_nodes is not None:  # the same statements in C (can_frames.c drive_feedback)
+            try:
+                return _c_nodes.drive_feedback(
+                    can.Message, self, q, qd, tau_meas, winding_temp_degC, t_ns
+                )
+            except ValueError as err:  # the encode's (a NaN), as below
+                raise StepError(f"{self.name}: {err}", t_ns / 1e9, self.name) from err
         self.check_timeout(t_ns)
         v = self._fb_values
         ia, iv, it, iw, istat = self._fb_idx
@@ -425,6 +481,34 @@ class ControllerNode:
     per drive, quantised by the DBC scaling as on the real bus).
     """
 
+    # slots: the C twins of the per-frame methods (can_frames.c) use them by offset
+    __slots__ = (
+        "_cmd",
+        "_cmd_idx",
+        "_cmd_slots",
+        "_cmd_values",
+        "_counter",
+        "_drive_of_id",
+        "_fb",
+        "_fb_idx",
+        "_fb_slots",
+        "_fb_values",
+        "_sync_ext",
+        "_sync_id",
+        "frames_received",
+        "last_feedback_ns",
+        "n_drives",
+        "name",
+        "q",
+        "qd",
+        "rx_errors",
+        "rx_ids",
+        "status",
+        "tau_meas",
+        "winding_temp_degC",
+        "__dict__",
+    )
+
     def __init__(self, db: Database, n_drives: int):
         if n_drives < 1:
             raise ConfigError(f"n_drives must be >= 1, got {n_drives}")
@@ -459,6 +543,8 @@ class ControllerNode:
         }
         self.rx_ids: tuple[int, ...] = tuple(c.frame_id for c in self._fb)
         self.reset()
+        if _c_nodes is not None:  # on_frame's statements in C (can_frames.c ctrl_feedback_in)
+            self.on_frame = functools.partial(_c_nodes.ctrl_feedback_in, self)
 
     def reset(self) -> None:
         n = self.n_drives
@@ -515,9 +601,14 @@ class ControllerNode:
         """One DriveCommand frame per drive (torque setpoints [N*m], common enable flag)."""
         if len(tau_cmd) != self.n_drives:
             raise ValueError(f"{self.name}: {len(tau_cmd)} torques for {self.n_drives} drives")
+        ts = t_ns / 1e9
+        if _c_nodes is not None:  # the statements below in C (can_frames.c ctrl_commands)
+            try:
+                return _c_nodes.ctrl_commands(can.Message, self, tau_cmd, enable, t_ns)
+            except ValueError as err:  # the encode's (a NaN), as below
+                raise StepError(f"{self.name}: {err}", ts, self.name) from err
         out = []
         en = 1.0 if enable else 0.0
-        ts = t_ns / 1e9
         counters = self._counter
         for i, (codec, v, (it, ie, ic)) in enumerate(self._cmd_slots):
             v[it] = tau_cmd[i]

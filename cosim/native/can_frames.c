@@ -834,6 +834,654 @@ out:
     return res;
 }
 
+/* ---- attribute access by member slot: the objects of the bus's and the DBC nodes' hot
+ * paths (CanBus, _Pattern, DriveNode, ControllerNode in cosim/can_bus.py / can_nodes.py)
+ * declare __slots__, so an attribute is a pointer at a fixed offset of the object.  Each
+ * attribute name caches the offset for the type it last saw (checked at every access); an
+ * object without that member slot takes the generic lookup, so any object works, only
+ * slower.  (Measured: the generic PyObject_GetAttr of an instance-dict attribute costs as
+ * much as Python 3.11's specialised bytecode, so C twins pay off only with slots.) */
+typedef struct {
+    const char *s;
+    PyObject *name;
+    PyTypeObject *tp;
+    Py_ssize_t off; /* 0: no member slot in tp */
+} Attr;
+
+static void learn_attr(PyTypeObject *tp, Attr *a)
+{
+    PyObject *d = _PyType_Lookup(tp, a->name); /* borrowed */
+    a->off = 0;
+    if (d != NULL && Py_IS_TYPE(d, &PyMemberDescr_Type)) {
+        PyMemberDef *m = ((PyMemberDescrObject *)d)->d_member;
+        if (m->type == T_OBJECT_EX && !(m->flags & READONLY)) a->off = m->offset;
+    }
+    a->tp = tp;
+}
+
+/* new reference to o.<a>, or NULL with an exception set */
+static PyObject *aget(PyObject *o, Attr *a)
+{
+    if (Py_TYPE(o) != a->tp) learn_attr(Py_TYPE(o), a);
+    if (a->off) {
+        PyObject *v = *(PyObject **)((char *)o + a->off);
+        if (v != NULL) {
+            Py_INCREF(v);
+            return v;
+        }
+    }
+    return PyObject_GetAttr(o, a->name);
+}
+
+static int aset(PyObject *o, Attr *a, PyObject *v)
+{
+    if (Py_TYPE(o) != a->tp) learn_attr(Py_TYPE(o), a);
+    if (a->off) {
+        PyObject **p = (PyObject **)((char *)o + a->off), *old = *p;
+        Py_INCREF(v);
+        *p = v;
+        Py_XDECREF(old);
+        return 0;
+    }
+    return PyObject_SetAttr(o, a->name, v);
+}
+
+static long long aget_ll(PyObject *o, Attr *a, int *ok)
+{
+    PyObject *v = aget(o, a);
+    long long r;
+    if (v == NULL) {
+        *ok = 0;
+        return -1;
+    }
+    r = PyLong_AsLongLong(v);
+    Py_DECREF(v);
+    if (r == -1 && PyErr_Occurred()) *ok = 0;
+    return r;
+}
+
+static int aset_ll(PyObject *o, Attr *a, long long v)
+{
+    PyObject *x = PyLong_FromLongLong(v);
+    int r;
+    if (x == NULL) return -1;
+    r = aset(o, a, x);
+    Py_DECREF(x);
+    return r;
+}
+
+static int aadd_ll(PyObject *o, Attr *a, long long d) /* o.<a> += d */
+{
+    int ok = 1;
+    const long long v = aget_ll(o, a, &ok);
+    return ok ? aset_ll(o, a, v + d) : -1;
+}
+
+static int atruth(PyObject *o, Attr *a)
+{
+    PyObject *v = aget(o, a);
+    int r;
+    if (v == NULL) return -1;
+    r = v == Py_True ? 1 : v == Py_False ? 0 : PyObject_IsTrue(v);
+    Py_DECREF(v);
+    return r;
+}
+
+#define ATTR(n) static Attr A_##n = {#n, NULL, NULL, 0}
+/* CanBus */
+ATTR(_now_ns); ATTR(_batch_msgs); ATTR(_batch_key); ATTR(_idle); ATTR(_patterns); ATTR(_batch);
+ATTR(now); ATTR(name); ATTR(_free_ns); ATTR(frames_delivered); ATTR(bits_transmitted);
+ATTR(_busy_done_ns); ATTR(_win_max_latency_ns); ATTR(deadline_misses); ATTR(counted_misses);
+ATTR(_dirty); ATTR(delivered_ns); ATTR(listeners);
+/* _Pattern */
+ATTR(last); ATTR(identity); ATTR(order); ATTR(ends); ATTR(frames); ATTR(bits); ATTR(busy);
+ATTR(max_latency); ATTR(misses); ATTR(unfolded);
+/* DriveNode, ControllerNode, FrameCodec */
+ATTR(last_command_ns); ATTR(armed_ns); ATTR(timed_out); ATTR(command_timeout_ns); ATTR(timeouts);
+ATTR(enabled); ATTR(fault); ATTR(_fb_values); ATTR(_fb_idx); ATTR(_fb); ATTR(encode);
+ATTR(decode); ATTR(frame_id); ATTR(is_extended); ATTR(_cmd); ATTR(_cmd_values); ATTR(_cmd_idx);
+ATTR(rx_errors); ATTR(tau_setpoint_received); ATTR(last_counter); ATTR(counter_errors);
+ATTR(commands_received); ATTR(_fb_slots); ATTR(q); ATTR(qd); ATTR(tau_meas);
+ATTR(winding_temp_degC); ATTR(status); ATTR(frames_received); ATTR(last_feedback_ns);
+ATTR(_cmd_slots); ATTR(_counter);
+static Attr *ATTRS[] = {
+    &A__now_ns, &A__batch_msgs, &A__batch_key, &A__idle, &A__patterns, &A__batch, &A_now,
+    &A_name, &A__free_ns, &A_frames_delivered, &A_bits_transmitted, &A__busy_done_ns,
+    &A__win_max_latency_ns, &A_deadline_misses, &A_counted_misses, &A__dirty, &A_delivered_ns,
+    &A_listeners, &A_last, &A_identity, &A_order, &A_ends, &A_frames, &A_bits, &A_busy,
+    &A_max_latency, &A_misses, &A_unfolded, &A_last_command_ns, &A_armed_ns, &A_timed_out,
+    &A_command_timeout_ns, &A_timeouts, &A_enabled, &A_fault, &A__fb_values, &A__fb_idx, &A__fb,
+    &A_encode, &A_decode, &A_frame_id, &A_is_extended, &A__cmd, &A__cmd_values, &A__cmd_idx,
+    &A_rx_errors, &A_tau_setpoint_received, &A_last_counter, &A_counter_errors,
+    &A_commands_received, &A__fb_slots, &A_q, &A_qd, &A_tau_meas, &A_winding_temp_degC,
+    &A_status, &A_frames_received, &A_last_feedback_ns, &A__cmd_slots, &A__counter};
+static Attr A_counted_misses_p = {"counted_misses", NULL, NULL, 0}; /* _Pattern's */
+
+static int intern_attrs(void)
+{
+    for (size_t i = 0; i < sizeof ATTRS / sizeof ATTRS[0]; i++)
+        if ((ATTRS[i]->name = PyUnicode_InternFromString(ATTRS[i]->s)) == NULL) return -1;
+    A_counted_misses_p.name = A_counted_misses.name;
+    Py_INCREF(A_counted_misses_p.name);
+    return 0;
+}
+
+/* a python-can Message slot (mslot_off) set to v, or the attribute */
+static int set_mslot(PyObject *m, int i, PyObject *v)
+{
+    if (Py_TYPE(m) != mslot_type && learn_mslots(Py_TYPE(m)) < 0) return -1;
+    if (Py_TYPE(m) == mslot_type) {
+        PyObject **p = (PyObject **)((char *)m + mslot_off[i]), *old = *p;
+        Py_INCREF(v);
+        *p = v;
+        Py_XDECREF(old);
+        return 0;
+    }
+    return PyObject_SetAttrString(m, mslot_names[i], v);
+}
+
+/* replay(bus, t_ns) -> list | None: the cache-hit path of cosim/can_bus.py
+ * CanBus._advance_fast, the same statements in the same order: the batch sent since the last
+ * advance on the idle bus matches a cached pattern whose frames all end by t_ns -> set the bus
+ * time, deliver the batch in the pattern's order with its delivery times (``timestamp`` in s,
+ * ``channel`` = the bus name where None), add the pattern's counts to the bus statistics and
+ * call the listeners.  None (nothing changed) for everything else: the Python path runs. */
+static PyObject *replay(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    (void)mod;
+    if (nargs != 2) {
+        PyErr_SetString(PyExc_TypeError, "replay(bus, t_ns)");
+        return NULL;
+    }
+    PyObject *bus = args[0], *msgs = NULL, *key = NULL, *v = NULL, *pk = NULL, *patterns = NULL;
+    PyObject *p = NULL, *out = NULL, *out_ns = NULL, *order = NULL, *ends = NULL, *name = NULL;
+    PyObject *result = NULL;
+    int ok = 1;
+    const long long t = PyLong_AsLongLong(args[1]);
+    if (t == -1 && PyErr_Occurred()) return NULL;
+    const long long now = aget_ll(bus, &A__now_ns, &ok);
+    if (!ok) return NULL;
+    if (t < now) Py_RETURN_NONE; /* the Python path raises */
+    if ((msgs = aget(bus, &A__batch_msgs)) == NULL) goto done;
+    if ((key = aget(bus, &A__batch_key)) == NULL) goto done;
+    if (!PyList_CheckExact(msgs) || !PyList_CheckExact(key) || PyList_GET_SIZE(msgs) == 0) {
+        result = Py_None;
+        goto done;
+    }
+    if ((v = aget(bus, &A__idle)) == NULL) goto done;
+    if (v != Py_True) {
+        result = Py_None;
+        goto done;
+    }
+    if ((pk = PyList_AsTuple(key)) == NULL) goto done;
+    if ((patterns = aget(bus, &A__patterns)) == NULL) goto done;
+    if (!PyDict_CheckExact(patterns)) {
+        result = Py_None;
+        goto done;
+    }
+    p = PyDict_GetItemWithError(patterns, pk); /* borrowed */
+    if (p == NULL) {
+        if (!PyErr_Occurred()) result = Py_None;
+        goto done;
+    }
+    Py_INCREF(p);
+    const long long last = aget_ll(p, &A_last, &ok);
+    if (!ok) goto done;
+    if (now + last > t) {
+        result = Py_None;
+        goto done;
+    }
+    if ((order = aget(p, &A_order)) == NULL || (ends = aget(p, &A_ends)) == NULL) goto done;
+    const Py_ssize_t nb = PyList_GET_SIZE(msgs);
+    if (!PyTuple_CheckExact(order) || !PyTuple_CheckExact(ends) ||
+        PyTuple_GET_SIZE(ends) != PyTuple_GET_SIZE(order) || PyTuple_GET_SIZE(order) != nb) {
+        result = Py_None; /* not a pattern of this batch: the Python path decides */
+        goto done;
+    }
+    for (Py_ssize_t j = 0; j < nb; j++) { /* the indices, before anything changes */
+        const Py_ssize_t i = PyLong_AsSsize_t(PyTuple_GET_ITEM(order, j));
+        if (i < 0 || i >= nb || !PyLong_CheckExact(PyTuple_GET_ITEM(ends, j))) {
+            PyErr_Clear();
+            result = Py_None;
+            goto done;
+        }
+    }
+    /* the hit: from here on the bus changes (the Python statements after the checks) */
+    Py_CLEAR(v);
+    if ((v = aget(bus, &A__batch)) == NULL) goto done;
+    if (v != Py_None && PyObject_SetAttr(v, A_now.name, args[1]) < 0) goto done;
+    if (aset(bus, &A__now_ns, args[1]) < 0) goto done;
+    Py_CLEAR(v);
+    if ((v = aget(p, &A_identity)) == NULL) goto done;
+    if (v == Py_True) {
+        if ((out = PyList_GetSlice(msgs, 0, nb)) == NULL) goto done;
+    } else {
+        if ((out = PyList_New(nb)) == NULL) goto done;
+        for (Py_ssize_t j = 0; j < nb; j++) {
+            PyObject *m = PyList_GET_ITEM(msgs, PyLong_AsSsize_t(PyTuple_GET_ITEM(order, j)));
+            Py_INCREF(m);
+            PyList_SET_ITEM(out, j, m);
+        }
+    }
+    if (PyList_SetSlice(msgs, 0, nb, NULL) < 0) goto done;
+    if (PyList_SetSlice(key, 0, PyList_GET_SIZE(key), NULL) < 0) goto done;
+    if ((out_ns = PyList_New(nb)) == NULL) goto done;
+    if ((name = aget(bus, &A_name)) == NULL) goto done;
+    for (Py_ssize_t j = 0; j < nb; j++) {
+        PyObject *m = PyList_GET_ITEM(out, j), *ts, *ch;
+        const long long end = now + PyLong_AsLongLong(PyTuple_GET_ITEM(ends, j));
+        PyObject *e = PyLong_FromLongLong(end);
+        if (e == NULL) goto done;
+        PyList_SET_ITEM(out_ns, j, e);
+        /* end / NS_PER_S: an exact double below 2^53 ns, so the IEEE division rounds as
+         * Python's int / int does; beyond, Python's own division */
+        if (end >= 0 && end < (1LL << 53)) ts = PyFloat_FromDouble((double)end / 1e9);
+        else {
+            PyObject *g = PyLong_FromLong(1000000000L);
+            ts = g == NULL ? NULL : PyNumber_TrueDivide(e, g);
+            Py_XDECREF(g);
+        }
+        if (ts == NULL) goto done;
+        const int r = set_mslot(m, M_TS, ts);
+        Py_DECREF(ts);
+        if (r < 0) goto done;
+        if (Py_TYPE(m) == mslot_type) {
+            ch = *(PyObject **)((char *)m + mslot_off[M_CH]);
+            Py_XINCREF(ch);
+        } else ch = PyObject_GetAttrString(m, "channel");
+        if (ch == NULL) {
+            if (!PyErr_Occurred()) PyErr_SetString(PyExc_AttributeError, "channel");
+            goto done;
+        }
+        Py_DECREF(ch); /* only compared with None */
+        if (ch == Py_None && set_mslot(m, M_CH, name) < 0) goto done;
+    }
+    if (aset_ll(bus, &A__free_ns, now + last) < 0) goto done;
+    const long long frames = aget_ll(p, &A_frames, &ok), bits = aget_ll(p, &A_bits, &ok),
+                    busy = aget_ll(p, &A_busy, &ok), lat = aget_ll(p, &A_max_latency, &ok),
+                    misses = aget_ll(p, &A_misses, &ok);
+    if (!ok) goto done;
+    if (aadd_ll(bus, &A_frames_delivered, frames) < 0 ||
+        aadd_ll(bus, &A_bits_transmitted, bits) < 0 || aadd_ll(bus, &A__busy_done_ns, busy) < 0)
+        goto done;
+    const long long win = aget_ll(bus, &A__win_max_latency_ns, &ok);
+    if (!ok || (lat > win && aset_ll(bus, &A__win_max_latency_ns, lat) < 0)) goto done;
+    if (misses) {
+        const long long cm = aget_ll(p, &A_counted_misses_p, &ok);
+        if (!ok || aadd_ll(bus, &A_deadline_misses, misses) < 0 ||
+            aadd_ll(bus, &A_counted_misses, cm) < 0)
+            goto done;
+    }
+    const long long unfolded = aget_ll(p, &A_unfolded, &ok);
+    if (!ok) goto done;
+    if (!unfolded) {
+        PyObject *dirty = aget(bus, &A__dirty);
+        if (dirty == NULL) goto done;
+        const int r = PyList_Check(dirty) ? PyList_Append(dirty, p) : -1;
+        if (r < 0 && !PyErr_Occurred()) PyErr_SetString(PyExc_TypeError, "replay: _dirty");
+        Py_DECREF(dirty);
+        if (r < 0) goto done;
+    }
+    if (aset_ll(p, &A_unfolded, unfolded + 1) < 0) goto done;
+    if (aset(bus, &A_delivered_ns, out_ns) < 0) goto done;
+    Py_CLEAR(v);
+    if ((v = aget(bus, &A_listeners)) == NULL) goto done;
+    if (PyList_Check(v) ? PyList_GET_SIZE(v) > 0 : PyObject_IsTrue(v)) {
+        PyObject *it = PyObject_GetIter(v), *listen;
+        if (it == NULL) goto done;
+        while ((listen = PyIter_Next(it)) != NULL) {
+            PyObject *r = PyObject_CallOneArg(listen, out);
+            Py_DECREF(listen);
+            if (r == NULL) break;
+            Py_DECREF(r);
+        }
+        Py_DECREF(it);
+        if (PyErr_Occurred()) goto done;
+    }
+    result = out;
+done:
+    Py_XINCREF(result);
+    Py_XDECREF(msgs);
+    Py_XDECREF(key);
+    Py_XDECREF(v);
+    Py_XDECREF(pk);
+    Py_XDECREF(patterns);
+    Py_XDECREF(p);
+    Py_XDECREF(out);
+    Py_XDECREF(out_ns);
+    Py_XDECREF(order);
+    Py_XDECREF(ends);
+    Py_XDECREF(name);
+    return result;
+}
+
+/* ---- the DBC nodes' per-frame methods (cosim/can_nodes.py), the same statements on the
+ * same objects (their slots): the Python methods stay the reference and the objects the
+ * owners of the state (tests/cosim/test_can_nodes_fast.py compares both on the same frames).
+ * An encode's ValueError goes to the Python caller, which raises the StepError the Python
+ * path raises. */
+#define NEVER_NS (-(1LL << 62)) /* cosim/can_nodes.py NEVER_NS */
+
+/* codec.<a>(args...) for a FrameCodec (its C Codec's bound methods) */
+static PyObject *codec_call(PyObject *codec, Attr *a, PyObject *const *args, size_t n)
+{
+    PyObject *f = aget(codec, a), *r;
+    if (f == NULL) return NULL;
+    r = PyObject_Vectorcall(f, args, n, NULL);
+    Py_DECREF(f);
+    return r;
+}
+
+/* message(cls, ts, codec.frame_id, codec.is_extended, data) */
+static PyObject *codec_message(PyObject *cls, PyObject *ts, PyObject *codec, PyObject *data)
+{
+    PyObject *fid = aget(codec, &A_frame_id), *ext = NULL, *r = NULL;
+    if (fid != NULL && (ext = aget(codec, &A_is_extended)) != NULL) {
+        PyObject *a[5] = {cls, ts, fid, ext, data};
+        r = message(NULL, a, 5);
+    }
+    Py_XDECREF(fid);
+    Py_XDECREF(ext);
+    return r;
+}
+
+/* DriveNode.check_timeout(t_ns) without its return value: 0, or -1 on an error */
+static int drive_check_timeout(PyObject *node, long long t)
+{
+    int ok = 1, to;
+    long long last = aget_ll(node, &A_last_command_ns, &ok);
+    if (ok && last == NEVER_NS) last = aget_ll(node, &A_armed_ns, &ok);
+    if (!ok || (to = atruth(node, &A_timed_out)) < 0) return -1;
+    if (to || last == NEVER_NS) return 0;
+    const long long limit = aget_ll(node, &A_command_timeout_ns, &ok);
+    if (!ok) return -1;
+    if (t - last > limit) {
+        if (aset(node, &A_timed_out, Py_True) < 0) return -1;
+        return aadd_ll(node, &A_timeouts, 1);
+    }
+    return 0;
+}
+
+/* t_ns / 1e9 as Python computes it (int -> float, then the division) */
+static PyObject *seconds(PyObject *t_ns)
+{
+    const double d = PyLong_AsDouble(t_ns);
+    if (d == -1.0 && PyErr_Occurred()) return NULL;
+    return PyFloat_FromDouble(d / 1e9);
+}
+
+/* drive_feedback(cls, node, q, qd, tau_meas, winding_temp_degC, t_ns) -> Message:
+ * DriveNode.feedback_frame (check_timeout, the status property, encode, _frame) */
+static PyObject *drive_feedback(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    (void)mod;
+    if (nargs != 7) {
+        PyErr_SetString(PyExc_TypeError, "drive_feedback(cls, node, q, qd, tau, tw, t_ns)");
+        return NULL;
+    }
+    PyObject *node = args[1], *v = NULL, *idx = NULL, *fb = NULL, *st = NULL, *data = NULL;
+    PyObject *ts = NULL, *r = NULL;
+    const long long t = PyLong_AsLongLong(args[6]);
+    if (t == -1 && PyErr_Occurred()) return NULL;
+    if (drive_check_timeout(node, t) < 0) return NULL;
+    const int en = atruth(node, &A_enabled), fa = atruth(node, &A_fault),
+              to = atruth(node, &A_timed_out);
+    if (en < 0 || fa < 0 || to < 0) return NULL;
+    if ((v = aget(node, &A__fb_values)) == NULL) goto done;
+    if ((idx = aget(node, &A__fb_idx)) == NULL) goto done;
+    if (!PyTuple_Check(idx) || PyTuple_GET_SIZE(idx) != 5) {
+        PyErr_SetString(PyExc_TypeError, "drive_feedback: _fb_idx");
+        goto done;
+    }
+    if ((st = PyLong_FromLong((en ? 0x01 : 0) | (fa ? 0x02 : 0) | (to ? 0x04 : 0))) == NULL)
+        goto done;
+    for (int k = 0; k < 5; k++)
+        if (PyObject_SetItem(v, PyTuple_GET_ITEM(idx, k), k < 4 ? args[2 + k] : st) < 0)
+            goto done;
+    if ((fb = aget(node, &A__fb)) == NULL) goto done;
+    if ((data = codec_call(fb, &A_encode, &v, 1)) == NULL) goto done;
+    if ((ts = seconds(args[6])) == NULL) goto done;
+    r = codec_message(args[0], ts, fb, data);
+done:
+    Py_XDECREF(v);
+    Py_XDECREF(idx);
+    Py_XDECREF(fb);
+    Py_XDECREF(st);
+    Py_XDECREF(data);
+    Py_XDECREF(ts);
+    return r;
+}
+
+/* codec.decode(msg.data, values): 1 decoded, 0 a ValueError (cleared), -1 another error */
+static int decode_into(PyObject *codec, PyObject *msg, PyObject *values)
+{
+    PyObject *data, *r;
+    if (Py_TYPE(msg) != slot_type) learn_slots(Py_TYPE(msg));
+    if ((data = get(msg, A_DATA)) == NULL) return -1;
+    PyObject *a[2] = {data, values};
+    r = codec_call(codec, &A_decode, a, 2);
+    Py_DECREF(data);
+    if (r != NULL) {
+        Py_DECREF(r);
+        return 1;
+    }
+    if (PyErr_ExceptionMatches(PyExc_ValueError)) {
+        PyErr_Clear();
+        return 0;
+    }
+    return -1;
+}
+
+/* drive_command_in(node, msg, t_ns): DriveNode.on_frame */
+static PyObject *drive_command_in(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    (void)mod;
+    if (nargs != 3) {
+        PyErr_SetString(PyExc_TypeError, "drive_command_in(node, msg, t_ns)");
+        return NULL;
+    }
+    PyObject *node = args[0], *msg = args[1], *cmd = NULL, *fid = NULL, *cid = NULL;
+    PyObject *v = NULL, *idx = NULL, *x = NULL, *cnt = NULL, *r = NULL;
+    int ok = 1, ne;
+    if ((cmd = aget(node, &A__cmd)) == NULL) goto done;
+    if (Py_TYPE(msg) != slot_type) learn_slots(Py_TYPE(msg));
+    if ((fid = get(msg, A_ID)) == NULL || (cid = aget(cmd, &A_frame_id)) == NULL) goto done;
+    if ((ne = PyObject_RichCompareBool(fid, cid, Py_NE)) < 0) goto done;
+    if (ne) { /* not this drive's command */
+        r = Py_None;
+        goto done;
+    }
+    if ((v = aget(node, &A__cmd_values)) == NULL) goto done;
+    const int d = decode_into(cmd, msg, v);
+    if (d < 0) goto done;
+    if (d == 0) {
+        if (aadd_ll(node, &A_rx_errors, 1) == 0) r = Py_None;
+        goto done;
+    }
+    if ((idx = aget(node, &A__cmd_idx)) == NULL) goto done;
+    if (!PyTuple_Check(idx) || PyTuple_GET_SIZE(idx) != 3) {
+        PyErr_SetString(PyExc_TypeError, "drive_command_in: _cmd_idx");
+        goto done;
+    }
+    if ((x = PyObject_GetItem(v, PyTuple_GET_ITEM(idx, 0))) == NULL) goto done;
+    if (aset(node, &A_tau_setpoint_received, x) < 0) goto done;
+    Py_CLEAR(x);
+    if ((x = PyObject_GetItem(v, PyTuple_GET_ITEM(idx, 1))) == NULL) goto done;
+    const double e = PyFloat_AsDouble(x); /* v[ie] != 0.0 (a decoded float) */
+    if (e == -1.0 && PyErr_Occurred()) goto done;
+    if (aset(node, &A_enabled, e != 0.0 ? Py_True : Py_False) < 0) goto done;
+    Py_CLEAR(x);
+    if ((x = PyObject_GetItem(v, PyTuple_GET_ITEM(idx, 2))) == NULL) goto done;
+    if ((cnt = PyNumber_Long(x)) == NULL) goto done;
+    const long long counter = PyLong_AsLongLong(cnt);
+    const long long last = aget_ll(node, &A_last_counter, &ok);
+    if ((counter == -1 && PyErr_Occurred()) || !ok) goto done;
+    if (last >= 0 && counter != ((last + 1) & 15) && aadd_ll(node, &A_counter_errors, 1) < 0)
+        goto done;
+    if (aset(node, &A_last_counter, cnt) < 0 || aset(node, &A_last_command_ns, args[2]) < 0 ||
+        aadd_ll(node, &A_commands_received, 1) < 0 || aset(node, &A_timed_out, Py_False) < 0)
+        goto done;
+    r = Py_None;
+done:
+    Py_XINCREF(r);
+    Py_XDECREF(cmd);
+    Py_XDECREF(fid);
+    Py_XDECREF(cid);
+    Py_XDECREF(v);
+    Py_XDECREF(idx);
+    Py_XDECREF(x);
+    Py_XDECREF(cnt);
+    return r;
+}
+
+/* node.<a>[i] = v */
+static int set_in_list_attr(PyObject *node, Attr *a, PyObject *i, PyObject *v)
+{
+    PyObject *l = aget(node, a);
+    int r;
+    if (l == NULL) return -1;
+    r = PyObject_SetItem(l, i, v);
+    Py_DECREF(l);
+    return r;
+}
+
+/* ctrl_feedback_in(node, msg, t_ns): ControllerNode.on_frame */
+static PyObject *ctrl_feedback_in(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    (void)mod;
+    if (nargs != 3) {
+        PyErr_SetString(PyExc_TypeError, "ctrl_feedback_in(node, msg, t_ns)");
+        return NULL;
+    }
+    PyObject *node = args[0], *msg = args[1], *slots = NULL, *fid = NULL, *x = NULL, *r = NULL;
+    PyObject *fr = NULL, *inc = NULL;
+    if ((slots = aget(node, &A__fb_slots)) == NULL) goto done;
+    if (!PyDict_CheckExact(slots)) {
+        PyErr_SetString(PyExc_TypeError, "ctrl_feedback_in: _fb_slots");
+        goto done;
+    }
+    if (Py_TYPE(msg) != slot_type) learn_slots(Py_TYPE(msg));
+    if ((fid = get(msg, A_ID)) == NULL) goto done;
+    PyObject *slot = PyDict_GetItemWithError(slots, fid); /* borrowed */
+    if (slot == NULL) {
+        if (!PyErr_Occurred()) r = Py_None;
+        goto done;
+    }
+    if (!PyTuple_Check(slot) || PyTuple_GET_SIZE(slot) != 4 ||
+        !PyTuple_Check(PyTuple_GET_ITEM(slot, 3)) ||
+        PyTuple_GET_SIZE(PyTuple_GET_ITEM(slot, 3)) != 5) {
+        PyErr_SetString(PyExc_TypeError, "ctrl_feedback_in: a feedback slot");
+        goto done;
+    }
+    PyObject *i = PyTuple_GET_ITEM(slot, 0), *codec = PyTuple_GET_ITEM(slot, 1);
+    PyObject *v = PyTuple_GET_ITEM(slot, 2), *ix = PyTuple_GET_ITEM(slot, 3);
+    const int d = decode_into(codec, msg, v);
+    if (d < 0) goto done;
+    if (d == 0) {
+        if (aadd_ll(node, &A_rx_errors, 1) == 0) r = Py_None;
+        goto done;
+    }
+    Attr *names[4] = {&A_q, &A_qd, &A_tau_meas, &A_winding_temp_degC};
+    for (int k = 0; k < 4; k++) {
+        if ((x = PyObject_GetItem(v, PyTuple_GET_ITEM(ix, k))) == NULL) goto done;
+        if (set_in_list_attr(node, names[k], i, x) < 0) goto done;
+        Py_CLEAR(x);
+    }
+    PyObject *sv = PyObject_GetItem(v, PyTuple_GET_ITEM(ix, 4));
+    if (sv == NULL) goto done;
+    x = PyNumber_Long(sv); /* int(v[istat]) */
+    Py_DECREF(sv);
+    if (x == NULL || set_in_list_attr(node, &A_status, i, x) < 0) goto done;
+    Py_CLEAR(x);
+    if ((fr = aget(node, &A_frames_received)) == NULL) goto done;
+    if ((x = PyObject_GetItem(fr, i)) == NULL) goto done;
+    PyObject *one = PyLong_FromLong(1);
+    if (one == NULL) goto done;
+    inc = PyNumber_Add(x, one);
+    Py_DECREF(one);
+    if (inc == NULL || PyObject_SetItem(fr, i, inc) < 0) goto done;
+    if (set_in_list_attr(node, &A_last_feedback_ns, i, args[2]) < 0) goto done;
+    r = Py_None;
+done:
+    Py_XINCREF(r);
+    Py_XDECREF(slots);
+    Py_XDECREF(fid);
+    Py_XDECREF(x);
+    Py_XDECREF(fr);
+    Py_XDECREF(inc);
+    return r;
+}
+
+/* ctrl_commands(cls, node, tau_cmd, enable, t_ns) -> list: ControllerNode.command_frames
+ * after its length check (the caller's) */
+static PyObject *ctrl_commands(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    (void)mod;
+    if (nargs != 5) {
+        PyErr_SetString(PyExc_TypeError, "ctrl_commands(cls, node, tau_cmd, enable, t_ns)");
+        return NULL;
+    }
+    PyObject *node = args[1], *slots = NULL, *counters = NULL, *out = NULL, *en = NULL;
+    PyObject *ts = NULL, *r = NULL;
+    const int enable = PyObject_IsTrue(args[3]);
+    if (enable < 0) return NULL;
+    if ((ts = seconds(args[4])) == NULL) goto done;
+    if ((en = PyFloat_FromDouble(enable ? 1.0 : 0.0)) == NULL) goto done;
+    if ((slots = aget(node, &A__cmd_slots)) == NULL) goto done;
+    if ((counters = aget(node, &A__counter)) == NULL) goto done;
+    if (!PyTuple_Check(slots)) {
+        PyErr_SetString(PyExc_TypeError, "ctrl_commands: _cmd_slots");
+        goto done;
+    }
+    if ((out = PyList_New(0)) == NULL) goto done;
+    for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(slots); i++) {
+        PyObject *slot = PyTuple_GET_ITEM(slots, i);
+        if (!PyTuple_Check(slot) || PyTuple_GET_SIZE(slot) != 3 ||
+            !PyTuple_Check(PyTuple_GET_ITEM(slot, 2)) ||
+            PyTuple_GET_SIZE(PyTuple_GET_ITEM(slot, 2)) != 3) {
+            PyErr_SetString(PyExc_TypeError, "ctrl_commands: a command slot");
+            goto done;
+        }
+        PyObject *codec = PyTuple_GET_ITEM(slot, 0), *v = PyTuple_GET_ITEM(slot, 1);
+        PyObject *ix = PyTuple_GET_ITEM(slot, 2), *pi, *tau, *c, *c1 = NULL, *data, *m;
+        int rc = -1;
+        if ((pi = PyLong_FromSsize_t(i)) == NULL) goto done;
+        /* v[it] = tau_cmd[i]; v[ie] = en; c = counters[i]; v[ic] = c; counters[i] = c+1 & 15 */
+        if ((tau = PyObject_GetItem(args[2], pi)) != NULL) {
+            if (PyObject_SetItem(v, PyTuple_GET_ITEM(ix, 0), tau) == 0 &&
+                PyObject_SetItem(v, PyTuple_GET_ITEM(ix, 1), en) == 0 &&
+                (c = PyObject_GetItem(counters, pi)) != NULL) {
+                const long long cv = PyLong_AsLongLong(c);
+                if (!(cv == -1 && PyErr_Occurred()) &&
+                    PyObject_SetItem(v, PyTuple_GET_ITEM(ix, 2), c) == 0 &&
+                    (c1 = PyLong_FromLongLong((cv + 1) & 15)) != NULL)
+                    rc = PyObject_SetItem(counters, pi, c1);
+                Py_DECREF(c);
+                Py_XDECREF(c1);
+            }
+            Py_DECREF(tau);
+        }
+        Py_DECREF(pi);
+        if (rc < 0) goto done;
+        if ((data = codec_call(codec, &A_encode, &v, 1)) == NULL) goto done;
+        m = codec_message(args[0], ts, codec, data);
+        Py_DECREF(data);
+        if (m == NULL) goto done;
+        rc = PyList_Append(out, m);
+        Py_DECREF(m);
+        if (rc < 0) goto done;
+    }
+    r = out;
+    out = NULL;
+done:
+    Py_XDECREF(slots);
+    Py_XDECREF(counters);
+    Py_XDECREF(out);
+    Py_XDECREF(en);
+    Py_XDECREF(ts);
+    return r;
+}
+
 /* route(single, dispatch, broadcast, frames, delivery_ns) -> (broadcast, unrouted):
  * cosim/can_nodes.py CanRouter.deliver's loop -- per frame in order: its one receiver
  * (``single``), else each of its receivers (``dispatch``), else counted as a broadcast id
@@ -902,6 +1550,16 @@ static PyMethodDef methods[] = {
     {"push", (PyCFunction)(void (*)(void))push, METH_FASTCALL, "the fast mode's send"},
     {"route", (PyCFunction)(void (*)(void))route, METH_FASTCALL,
      "CanRouter.deliver's loop (see the source)"},
+    {"replay", (PyCFunction)(void (*)(void))replay, METH_FASTCALL,
+     "the fast mode's cache hit (see the source)"},
+    {"drive_feedback", (PyCFunction)(void (*)(void))drive_feedback, METH_FASTCALL,
+     "DriveNode.feedback_frame"},
+    {"drive_command_in", (PyCFunction)(void (*)(void))drive_command_in, METH_FASTCALL,
+     "DriveNode.on_frame"},
+    {"ctrl_feedback_in", (PyCFunction)(void (*)(void))ctrl_feedback_in, METH_FASTCALL,
+     "ControllerNode.on_frame"},
+    {"ctrl_commands", (PyCFunction)(void (*)(void))ctrl_commands, METH_FASTCALL,
+     "ControllerNode.command_frames after its length check"},
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_can_frames", NULL, -1, methods,
@@ -918,6 +1576,7 @@ PyMODINIT_FUNC PyInit__can_frames(void)
     s_fd = PyUnicode_InternFromString("is_fd");
     s_brs = PyUnicode_InternFromString("bitrate_switch");
     if (!s_id || !s_data || !s_ext || !s_rtr || !s_err || !s_fd || !s_brs) return NULL;
+    if (intern_attrs() < 0) return NULL;
     init_tables();
     m = PyModule_Create(&module);
     if (m == NULL) return NULL;

@@ -107,3 +107,45 @@ def test_the_bus_delivers_the_same_with_and_without_c(monkeypatch, cf, fidelity,
 
     with_c = run(True)
     assert with_c == run(False)
+
+
+@pytest.mark.parametrize("listener", [False, True])
+def test_cache_hits_replayed_in_c_equal_the_python_replay(monkeypatch, cf, listener):
+    """`replay` (can_frames.c) against the Python hit path of CanBus._advance_fast: a traffic
+    that repeats (hits), with frames delivered out of send order, deadline misses of a
+    counted id, channels set and unset, and a pattern cache too small for all patterns."""
+
+    def run(use_c: bool):
+        bus = CanBus(
+            fidelity="fast",
+            pattern_cache_size=3,
+            deadlines_ns={0x202: 150_000, 0x181: 400_000},
+            counted_ids=frozenset({0x202}),
+        )
+        if not use_c:
+            monkeypatch.setattr(bus, "_replay", None)
+        seen = []
+        if listener:
+            bus.listeners.append(lambda out: seen.append([m.arbitration_id for m in out]))
+        rng = random.Random(5)
+        got = []
+        for k in range(400):
+            t = k * 1_000_000
+            variant = rng.randrange(5)  # 5 patterns for 3 cache places
+            for aid in (0x202, 0x181, 0x80, 0x201)[: 2 + variant % 3]:
+                msg = can.Message(arbitration_id=aid, data=bytes([variant] * 8))
+                if aid == 0x201:
+                    msg.channel = "elsewhere"
+                bus.send(msg, t + 20_000 * (aid & 3))
+            out = bus.advance(t + 999_999)
+            got.append([(m.arbitration_id, m.timestamp, m.channel) for m in out])
+            got.append(list(bus.delivered_ns))
+            if k % 50 == 49:
+                s = bus.take_stats()
+                got.append((s.load, s.frames, s.max_latency_ns))
+        counts = (bus.frames_delivered, bus.bits_transmitted, bus.deadline_misses)
+        return got, seen, counts, bus.counted_misses, bus.cache_misses, bus.message_stats()
+
+    with_c = run(True)
+    assert with_c == run(False)
+    assert with_c[4] < 400 - 100  # mostly hits: the replay ran

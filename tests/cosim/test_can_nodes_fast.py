@@ -155,3 +155,86 @@ def test_router_single_and_shared_receivers_in_order(monkeypatch, c_loop):
     assert (r.unrouted, r.broadcast) == (1, 2)
     with pytest.raises(ValueError):
         r.deliver(frames, [1, 2])
+
+
+def _node_state(node) -> dict:
+    """Every attribute of a node that its methods change (lists copied; NaN-safe repr)."""
+    skip = {"__dict__", "_cmd_slots", "_fb_slots"}  # codecs and the value lists below
+    names = [n for n in type(node).__slots__ if n not in skip]
+    out = {}
+    for k in names:
+        v = getattr(node, k)
+        if k in ("_fb", "_cmd"):
+            v = [c.saturations for c in v] if isinstance(v, list) else v.saturations
+        out[k] = repr(v) if isinstance(v, list | float) else v
+    return out
+
+
+def _frame_key(m) -> tuple:
+    return tuple(repr(getattr(m, s)) for s in MESSAGE_SLOTS)
+
+
+def test_node_methods_in_c_equal_the_python_ones(db, monkeypatch):
+    """DriveNode.feedback_frame / on_frame and ControllerNode.command_frames / on_frame:
+    the C twins (can_frames.c drive_feedback, drive_command_in, ctrl_commands,
+    ctrl_feedback_in) against the Python methods on the same inputs -- values in and out of
+    the DBC range, command timeouts (armed, hold and zero policy), counter jumps, wrong
+    lengths, foreign ids and NaN (StepError, the same message) -- node state compared after
+    every call."""
+    import cosim.can_nodes as cn
+    from cosim.errors import StepError
+
+    if cn._c_nodes is None:
+        pytest.skip("no C helpers")
+    n = sum(1 for m in db.messages if m.name.startswith("DriveFeedback"))
+
+    def build(c: bool):
+        monkeypatch.setattr(cn, "_c_nodes", cn._native if c else None)
+        drives = [cn.DriveNode(db, i + 1, i, 0.004, ("zero", "hold")[i % 2]) for i in range(n)]
+        return drives, cn.ControllerNode(db, n)
+
+    sides = {c: build(c) for c in (True, False)}
+    assert sides[True][0][0].on_frame.func is cn._native.drive_command_in
+    assert not hasattr(sides[False][0][0].on_frame, "func")
+    for drives, _ in sides.values():
+        drives[0].arm(0)
+    rng = random.Random(11)
+
+    def both(fn):
+        """fn(drives, ctrl) on both sides: equal results and states; the C side's result."""
+        got, raw = {}, None
+        for c, side in sides.items():
+            monkeypatch.setattr(cn, "_c_nodes", cn._native if c else None)
+            try:
+                r = fn(*side)
+                raw = r if c else raw
+                got[c] = [_frame_key(m) for m in r] if isinstance(r, list) else r
+            except StepError as err:
+                got[c] = ("StepError", str(err), err.t, err.component)
+            got[c] = (got[c], [_node_state(d) for d in side[0]], _node_state(side[1]))
+        assert got[True] == got[False]
+        return raw
+
+    t = 0
+    for k in range(300):
+        t += rng.choice((1, 1, 1, 3, 7)) * 1_000_000
+        vals = [rng.choice((rng.uniform(-5, 5), 1e6, -1e6, 0.0)) for _ in range(4)]
+        if k == 150:
+            vals[2] = math.nan
+        i = rng.randrange(n)
+        fb = both(lambda d, c, i=i, v=vals, t=t: [d[i].feedback_frame(*v, t)])
+        if fb is not None:
+            frame = fb[0]
+            if rng.random() < 0.05:
+                frame.data = frame.data[:-1]  # a wrong length: rx_errors
+            both(lambda d, c, f=frame, t=t: c.on_frame(f, t + 200_000))
+        tau = [rng.choice((rng.uniform(-50, 50), 1e9)) for _ in range(n)]
+        if k == 200:
+            tau[0] = math.nan
+        frames = both(lambda d, c, tau=tau, t=t, e=rng.random() < 0.9: c.command_frames(tau, e, t))
+        if frames is None or rng.random() < 0.1:
+            continue  # no command: the watchdogs run out
+        if rng.random() < 0.05:
+            frames.reverse()  # a foreign id for some drives
+        for j, f in enumerate(frames[: rng.randrange(1, n + 1)]):
+            both(lambda d, c, j=j, f=f, t=t: d[j].on_frame(f, t + 500_000))
