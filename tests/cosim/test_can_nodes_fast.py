@@ -231,7 +231,8 @@ def test_node_methods_in_c_equal_the_python_ones(db, monkeypatch):
         tau = [rng.choice((rng.uniform(-50, 50), 1e9)) for _ in range(n)]
         if k == 200:
             tau[0] = math.nan
-        frames = both(lambda d, c, tau=tau, t=t, e=rng.random() < 0.9: c.command_frames(tau, e, t))
+        en = rng.random() < 0.9
+        frames = both(lambda d, c, tau=tau, t=t, e=en: c.command_frames(tau, e, t))
         if frames is None or rng.random() < 0.1:
             continue  # no command: the watchdogs run out
         if rng.random() < 0.05:
