@@ -74,7 +74,7 @@ import math
 import time
 from dataclasses import asdict, dataclass, replace
 
-from controller.odom import DLSP, MODE_WALK, Odom, OdomParams
+from controller.odom import DLSP, MODE_WALK, Odom, OdomParams, eight_link_mass_parameters
 from mechanics.cuhk_exo import CuhkExo, CuhkExoParams
 
 H = 1e-3
@@ -177,6 +177,32 @@ class ArmParams:
     front_knee_u0: float = 0.30  # of the half cycle (the swing foot has landed)
     standing_lean_deg: float | None = None  # None: the yaml's (4 deg)
     ankle_min_deg: float | None = None  # None: the yaml's plantarflexion stop (-10 deg)
+    # round 3 (docs/decisions.md, "Round 3"): model parameters without a model change
+    ankle_max_deg: float | None = None  # None: the yaml's dorsiflexion stop (15 deg)
+    ankle_k: float | None = None  # None: the yaml's passive ankle spring (30 N m/rad)
+    # crutch swing target = reference x + tip_ahead_m, reference "ankle" (the front ankle,
+    # as before) | "hip" (the hip at lift-off) | "com" (the COM at lift-off)
+    tip_ref: str = "ankle"
+    # POLING (round 3): in DLSP (pole_phases "dlsp") or always ("all"), a planted crutch whose
+    # axial push pitches the trunk forward (its line of action passes behind the hip) pushes
+    # F = pole_push W + pole_kf (pitch - desired) + pole_df pitch_rate (more push when the
+    # trunk tips back), blended with the standard law over pole_blend_m of the lever arm
+    pole_push: float | None = None  # None = off
+    pole_kf: float = 2000.0  # N/rad
+    pole_df: float = 200.0  # N s/rad
+    pole_blend_m: float = 0.03
+    pole_phases: str = "dlsp"
+    pole_kx: float = 0.0  # N/m on (front ankle + pole_goal_m - com_x): push until the COM is there
+    pole_kv: float = 0.0  # N s/m on com_vx
+    pole_goal_m: float = 0.0
+    # crutch plan (round 3): swings (crutch, u0, u1, reference, ahead) replacing ``windows``
+    # / ``tip_ref`` / ``tip_ahead_m``; a crutch may swing twice in a half cycle (e.g. back
+    # behind the COM to pole, then ahead for the next SLSP)
+    plan: tuple | None = None
+    # COM law (round 3, ``Walker.com_law_force``): (kx N/m, kv N s/m, frac SLSP, frac DLSP)
+    # replaces the pitch law of axial = "force" for the crutches ahead of the COM
+    com_law: tuple | None = None
+    com_min_push: float = 0.02
     walk: bool = True
 
 
@@ -194,6 +220,12 @@ class Walker:
             )
         if arm.ankle_min_deg is not None:
             params = replace(params, joints=replace(params.joints, ankle_min_deg=arm.ankle_min_deg))
+        if arm.ankle_max_deg is not None:
+            params = replace(params, joints=replace(params.joints, ankle_max_deg=arm.ankle_max_deg))
+        if arm.ankle_k is not None:
+            params = replace(
+                params, joints=replace(params.joints, ankle_stiffness_Nm_per_rad=arm.ankle_k)
+            )
         self.m = m = CuhkExo(params)
         m.initialize(0.0)
         self.arm = arm
@@ -226,6 +258,8 @@ class Walker:
         self.g0 = g
         self.t_prop = [0.0, 0.0]  # propulsion shoulder torque per crutch (tip back +)
         self.t_shoulder = [0.0, 0.0]  # commanded shoulder spring torque k_s (set - rel)
+        self.done_plan = {}  # crutch-plan entry -> half-cycle index of its last swing
+        self.pole_b = [0.0, 0.0]  # poling: lever arm of the axial push about the hip (m)
 
     # -- geometry from the Exudyn state -------------------------------------------------
     def geometry(self):
@@ -261,23 +295,55 @@ class Walker:
         out["com_vx"] = mvx / mt
         return out
 
+    def com_law_force(self, g, j, in_dlsp, planted):
+        """COM law (round 3) for a planted crutch ahead of the COM: the lever-rule share of
+        the weight that holds the COM at x_f (stance ankle in SLSP, front ankle in DLSP and
+        standing) plus a PD on the COM to x_des = x_f + frac (tips - x_f), split over the
+        planted crutches ahead of the COM, as an axial force (/ cos of the crutch angle) --
+        pushing on tips ahead of the COM rolls the body back, so more push when the COM is
+        ahead of its target is the stable sign; minimum com_min_push W."""
+        a = self.arm
+        kx, kv, frac_s, frac_d = a.com_law
+        fx = self.m.y[20:22]
+        if self.support == DLSP or not a.walk:
+            x_f = max(fx)
+            frac = frac_d
+        else:
+            x_f = fx[self.support - 1]
+            frac = frac_s
+        ahead = [k for k in planted if g["crutch"][k]["tip"][0] > g["com_x"]] or [j]
+        x_t = sum(g["crutch"][k]["tip"][0] for k in ahead) / len(ahead)
+        span = max(0.05, x_t - x_f)
+        x_des = x_f + frac * span
+        fv = (
+            self.weight * max(0.0, g["com_x"] - x_f) / span
+            + kx * (g["com_x"] - x_des)
+            + kv * g["com_vx"]
+        )
+        c = max(0.3, math.cos(g["crutch"][j]["angle"]))
+        return max(a.com_min_push * self.weight, fv / len(ahead) / c)
+
     # -- the patient's arms -------------------------------------------------------------
     def arms(self, t, g, half_u, half_index, front_ankle_x):
         a, m = self.arm, self.m
         fn = m.y[18:20]
-        for j in range(2):  # lift-off decisions (DLSP windows), target chosen once here
-            w0, w1 = a.windows[j]
+        plan = a.plan or tuple(
+            (j, *a.windows[j], a.tip_ref, a.tip_ahead_m) for j in range(2)
+        )  # (crutch, u0, u1, reference, ahead): the default = one swing per crutch
+        for idx, (j, w0, w1, ref_name, ahead) in enumerate(plan):
+            # lift-off decisions (DLSP windows), target chosen once here
             if (
                 a.walk
                 and self.state[j] == "planted"
                 and w0 <= half_u < w1
-                and self.done_u[j] != half_index
+                and self.done_plan.get(idx) != half_index
             ):
                 tip = g["crutch"][j]["tip"]
                 self.state[j] = "swing"
-                self.done_u[j] = half_index
+                self.done_plan[idx] = half_index
                 dur = (w1 - w0) * 2.0 * self.odom_p.step_period_s
-                self.swing[j] = (t, dur, tip, (front_ankle_x + a.tip_ahead_m, -a.press_m))
+                ref = {"ankle": front_ankle_x, "hip": g["hip"][0], "com": g["com_x"]}[ref_name]
+                self.swing[j] = (t, dur, tip, (ref + ahead, -a.press_m))
         planted = [j for j in range(2) if self.state[j] == "planted"]
         for j in range(2):  # the force law needs a soft hand damper while planted
             d = (
@@ -394,6 +460,24 @@ class Walker:
                 kf = a.kf_dlsp if (in_dlsp and a.kf_dlsp is not None) else a.kf_pitch
                 pf = a.push_dlsp if (in_dlsp and a.push_dlsp is not None) else a.push_fraction
                 f = pf * self.weight + kf * (pd - g["pitch"]) - a.df_pitch * g["pitch_rate"]
+                if a.com_law is not None:
+                    f = self.com_law_force(g, j, in_dlsp, planted)
+                if a.pole_push is not None and (in_dlsp or (a.pole_phases == "all" and a.walk)):
+                    # POLING: the push's line of action (tip -> shoulder) passes behind the
+                    # hip (lever arm b < 0: the push pitches the trunk FORWARD), so push MORE
+                    # when the trunk pitches back; blended in over pole_blend_m of b
+                    hip, tip = g["hip"], cj["tip"]
+                    b = (tip[0] - hip[0]) * (-e[1]) - (tip[1] - hip[1]) * (-e[0])
+                    sb = max(0.0, min(1.0, -b / a.pole_blend_m))
+                    self.pole_b[j] = b
+                    fp = (
+                        a.pole_push * self.weight
+                        + a.pole_kx * (front_ankle_x + a.pole_goal_m - g["com_x"])
+                        - a.pole_kv * g["com_vx"]
+                        + a.pole_kf * (g["pitch"] - pd)
+                        + a.pole_df * g["pitch_rate"]
+                    )
+                    f = (1.0 - sb) * f + sb * fp
                 if a.push_for_torque:  # push enough for the tip friction to hold the torque
                     f = max(f, abs(self.extra_raw[j]) / (a.friction_use * self.L))
                 f = max(0.0, min(a.push_max_fraction * self.weight, f))
@@ -413,9 +497,9 @@ class Walker:
         return tau_trunk
 
 
-def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=None):
+def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=None, wearer_kg=66.0):
     wall0 = time.perf_counter()
-    w = Walker(arm, odom)
+    w = Walker(arm, odom, wearer_kg=wearer_kg)
     m, ctl = w.m, w.ctl
     n = round(seconds / H)
     per = odom.step_period_s
@@ -777,6 +861,43 @@ def main():
     ap.add_argument("--brake", type=float, default=0.0, help="DLSP shoulder torque, N m")
     ap.add_argument("--front-knee", type=float, default=0.0, help="deg, DLSP front knee")
     ap.add_argument("--ankle-min", type=float, default=None, help="plantar stop, deg")
+    ap.add_argument("--ankle-max", type=float, default=None, help="dorsiflexion stop, deg")
+    ap.add_argument("--ankle-k", type=float, default=None, help="ankle spring, N m/rad")
+    ap.add_argument("--tip-ref", default=ArmParams.tip_ref, help="ankle | hip | com")
+    ap.add_argument(
+        "--wearer-kg",
+        type=float,
+        default=66.0,
+        help="wearer mass (the odom mass parameters p, r, q follow it)",
+    )
+    ap.add_argument(
+        "--pole",
+        type=float,
+        nargs=3,
+        default=None,
+        help="poling push: fraction of W, kf [N/rad], df [N s/rad]",
+    )
+    ap.add_argument("--pole-phases", default=ArmParams.pole_phases)
+    ap.add_argument(
+        "--pole-com",
+        type=float,
+        nargs=3,
+        default=(0.0, 0.0, 0.0),
+        help="poling push on the COM: kx [N/m], kv [N s/m], goal [m ahead of the front ankle]",
+    )
+    ap.add_argument(
+        "--com-law",
+        type=float,
+        nargs=4,
+        default=None,
+        help="crutch COM law: kx [N/m] kv [N s/m] frac_slsp frac_dlsp",
+    )
+    ap.add_argument("--com-min-push", type=float, default=ArmParams.com_min_push)
+    ap.add_argument(
+        "--plan",
+        default=None,
+        help="crutch plan 'j:u0:u1:ref:ahead,...' (ref ankle|hip|com), replaces --windows",
+    )
     ap.add_argument("--trace", default=None, help="write a 50 Hz trace (json) here")
     a = ap.parse_args()
     arm = ArmParams(
@@ -821,6 +942,24 @@ def main():
         gate_com_m=a.gate[1],
         gate_max_s=a.gate[2],
         ankle_min_deg=a.ankle_min,
+        ankle_max_deg=a.ankle_max,
+        ankle_k=a.ankle_k,
+        tip_ref=a.tip_ref,
+        pole_push=None if a.pole is None else a.pole[0],
+        pole_kf=ArmParams.pole_kf if a.pole is None else a.pole[1],
+        pole_df=ArmParams.pole_df if a.pole is None else a.pole[2],
+        pole_phases=a.pole_phases,
+        com_law=None if a.com_law is None else tuple(a.com_law),
+        com_min_push=a.com_min_push,
+        pole_kx=a.pole_com[0],
+        pole_kv=a.pole_com[1],
+        pole_goal_m=a.pole_com[2],
+        plan=None
+        if a.plan is None
+        else tuple(
+            (int(j), float(u0), float(u1), ref, float(x))
+            for j, u0, u1, ref, x in (e.split(":") for e in a.plan.split(","))
+        ),
         front_knee_deg=a.front_knee,
         brake_Nm=a.brake,
         kf_dlsp=a.kf_dlsp,
@@ -846,7 +985,10 @@ def main():
     if a.dlsp_area:
         odom = replace(odom, dlsp_area_low=a.dlsp_area[0], dlsp_area_high=a.dlsp_area[1])
     trace = [] if a.trace else None
-    stats = run(arm, odom, a.seconds, trace=trace)
+    if a.wearer_kg != 66.0:  # the controller's mass model follows the wearer (defaults: 66)
+        p_kgm, r_kgm, q_kg = eight_link_mass_parameters(a.wearer_kg)
+        odom = replace(odom, p_kgm=round(p_kgm, 3), r_kgm=round(r_kgm, 3), q_kg=round(q_kg, 1))
+    stats = run(arm, odom, a.seconds, trace=trace, wearer_kg=a.wearer_kg)
     stats["arm"] = asdict(arm)
     print(json.dumps({k: v for k, v in stats.items() if k != "arm"}))
     if a.trace:
