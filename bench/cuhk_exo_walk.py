@@ -180,6 +180,7 @@ class ArmParams:
     # round 3 (docs/decisions.md, "Round 3"): model parameters without a model change
     ankle_max_deg: float | None = None  # None: the yaml's dorsiflexion stop (15 deg)
     ankle_k: float | None = None  # None: the yaml's passive ankle spring (30 N m/rad)
+    ankle_neutral_deg: float | None = None  # None: the yaml's spring neutral (0 deg)
     # crutch swing target = reference x + tip_ahead_m, reference "ankle" (the front ankle,
     # as before) | "hip" (the hip at lift-off) | "com" (the COM at lift-off)
     tip_ref: str = "ankle"
@@ -192,6 +193,7 @@ class ArmParams:
     pole_df: float = 200.0  # N s/rad
     pole_blend_m: float = 0.03
     pole_phases: str = "dlsp"
+    pole_on: str = "line"  # "line": the push's line passes behind the hip; "com": tip behind COM
     pole_kx: float = 0.0  # N/m on (front ankle + pole_goal_m - com_x): push until the COM is there
     pole_kv: float = 0.0  # N s/m on com_vx
     pole_goal_m: float = 0.0
@@ -203,6 +205,7 @@ class ArmParams:
     # replaces the pitch law of axial = "force" for the crutches ahead of the COM
     com_law: tuple | None = None
     com_min_push: float = 0.02
+    com_slsp_end: float | None = None  # SLSP target fraction at the end of SLSP (ramp)
     walk: bool = True
 
 
@@ -222,6 +225,10 @@ class Walker:
             params = replace(params, joints=replace(params.joints, ankle_min_deg=arm.ankle_min_deg))
         if arm.ankle_max_deg is not None:
             params = replace(params, joints=replace(params.joints, ankle_max_deg=arm.ankle_max_deg))
+        if arm.ankle_neutral_deg is not None:
+            params = replace(
+                params, joints=replace(params.joints, ankle_neutral_deg=arm.ankle_neutral_deg)
+            )
         if arm.ankle_k is not None:
             params = replace(
                 params, joints=replace(params.joints, ankle_stiffness_Nm_per_rad=arm.ankle_k)
@@ -311,7 +318,13 @@ class Walker:
         else:
             x_f = fx[self.support - 1]
             frac = frac_s
-        ahead = [k for k in planted if g["crutch"][k]["tip"][0] > g["com_x"]] or [j]
+            if a.com_slsp_end is not None:  # the target moves through the area in SLSP
+                p = self.odom_p
+                sp = (self.half_u - p.swing_start) / (p.swing_end - p.swing_start)
+                frac = frac_s + (a.com_slsp_end - frac_s) * max(0.0, min(1.0, sp))
+        ahead = [k for k in planted if g["crutch"][k]["tip"][0] > g["com_x"]]
+        if j not in ahead:  # a crutch behind the COM: the minimum push (or the pole law)
+            return a.com_min_push * self.weight
         x_t = sum(g["crutch"][k]["tip"][0] for k in ahead) / len(ahead)
         span = max(0.05, x_t - x_f)
         x_des = x_f + frac * span
@@ -327,6 +340,7 @@ class Walker:
     def arms(self, t, g, half_u, half_index, front_ankle_x):
         a, m = self.arm, self.m
         fn = m.y[18:20]
+        self.half_u = half_u
         plan = a.plan or tuple(
             (j, *a.windows[j], a.tip_ref, a.tip_ahead_m) for j in range(2)
         )  # (crutch, u0, u1, reference, ahead): the default = one swing per crutch
@@ -468,6 +482,8 @@ class Walker:
                     # when the trunk pitches back; blended in over pole_blend_m of b
                     hip, tip = g["hip"], cj["tip"]
                     b = (tip[0] - hip[0]) * (-e[1]) - (tip[1] - hip[1]) * (-e[0])
+                    if a.pole_on == "com":  # the tip behind the COM (whole-body moment)
+                        b = tip[0] - g["com_x"]
                     sb = max(0.0, min(1.0, -b / a.pole_blend_m))
                     self.pole_b[j] = b
                     fp = (
@@ -651,11 +667,19 @@ def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=No
             stats["peak_tau"][i] = max(stats["peak_tau"][i], abs(tau[i]))
             stats["peak_pow"][i] = max(stats["peak_pow"][i], abs(tau[i] * qd[i]))
         stats["com_min"] = min(stats["com_min"], g["com_y"])
+        if mode == MODE_WALK and not stats["fell_at"]:
+            pr = stats.setdefault("pitch_range_deg", [99.0, -99.0])
+            pr[0] = min(pr[0], round(math.degrees(g["pitch"]), 1))
+            pr[1] = max(pr[1], round(math.degrees(g["pitch"]), 1))
         for j in range(2):
             stats["peak_shoulder_Nm"] = max(stats["peak_shoulder_Nm"], abs(w.t_shoulder[j]))
             stats["peak_prop_Nm"] = max(stats["peak_prop_Nm"], abs(w.t_prop[j]))
             fx, fy = m._crutches[j]["tip"].force()
             if fy > 20.0:
+                if abs(fx) >= 0.95 * m.params.contact.friction_coefficient * fy:
+                    # a loaded tip at its friction limit (sliding), by crutch state
+                    key = f"tip_at_mu_{w.state[j]}_s"
+                    stats[key] = round(stats.get(key, 0.0) + H, 3)
                 stats["peak_tip_fx_N"] = max(stats["peak_tip_fx_N"], abs(fx))
                 stats["peak_tip_mu"] = max(stats["peak_tip_mu"], abs(fx) / fy)
                 b = int(t * 10.0)  # 0.1 s bins, to leave out the fall
@@ -863,6 +887,7 @@ def main():
     ap.add_argument("--ankle-min", type=float, default=None, help="plantar stop, deg")
     ap.add_argument("--ankle-max", type=float, default=None, help="dorsiflexion stop, deg")
     ap.add_argument("--ankle-k", type=float, default=None, help="ankle spring, N m/rad")
+    ap.add_argument("--ankle-neutral", type=float, default=None, help="ankle spring neutral, deg")
     ap.add_argument("--tip-ref", default=ArmParams.tip_ref, help="ankle | hip | com")
     ap.add_argument(
         "--wearer-kg",
@@ -878,6 +903,7 @@ def main():
         help="poling push: fraction of W, kf [N/rad], df [N s/rad]",
     )
     ap.add_argument("--pole-phases", default=ArmParams.pole_phases)
+    ap.add_argument("--pole-on", default=ArmParams.pole_on, help="line | com")
     ap.add_argument(
         "--pole-com",
         type=float,
@@ -893,6 +919,7 @@ def main():
         help="crutch COM law: kx [N/m] kv [N s/m] frac_slsp frac_dlsp",
     )
     ap.add_argument("--com-min-push", type=float, default=ArmParams.com_min_push)
+    ap.add_argument("--com-slsp-end", type=float, default=None, help="SLSP target ramp end")
     ap.add_argument(
         "--plan",
         default=None,
@@ -944,13 +971,16 @@ def main():
         ankle_min_deg=a.ankle_min,
         ankle_max_deg=a.ankle_max,
         ankle_k=a.ankle_k,
+        ankle_neutral_deg=a.ankle_neutral,
         tip_ref=a.tip_ref,
         pole_push=None if a.pole is None else a.pole[0],
         pole_kf=ArmParams.pole_kf if a.pole is None else a.pole[1],
         pole_df=ArmParams.pole_df if a.pole is None else a.pole[2],
         pole_phases=a.pole_phases,
+        pole_on=a.pole_on,
         com_law=None if a.com_law is None else tuple(a.com_law),
         com_min_push=a.com_min_push,
+        com_slsp_end=a.com_slsp_end,
         pole_kx=a.pole_com[0],
         pole_kv=a.pole_com[1],
         pole_goal_m=a.pole_com[2],

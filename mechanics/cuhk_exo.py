@@ -103,6 +103,7 @@ class JointParams:
     ankle_max_deg: float = 15.0
     ankle_stiffness_Nm_per_rad: float = 30.0
     ankle_damping_Nms_per_rad: float = 2.0
+    ankle_neutral_deg: float = 0.0  # the ankle spring's neutral angle (dorsiflexion +)
     stop_stiffness_Nm_per_rad: float = 2.0e4
     stop_damping_Nms_per_rad: float = 100.0
 
@@ -331,7 +332,8 @@ class CuhkExo:
             lam_deg = math.degrees(lam)
             rotational(
                 r_s, r_f, jt.ankle_min_deg - lam_deg, jt.ankle_max_deg - lam_deg,
-                jt.ankle_stiffness_Nm_per_rad, jt.ankle_damping_Nms_per_rad, offset=-lam,
+                jt.ankle_stiffness_Nm_per_rad, jt.ankle_damping_Nms_per_rad,
+                offset=-lam + jt.ankle_neutral_deg * d2r,
             )  # fmt: skip
             loads = (
                 mbs.AddLoad(LoadCoordinate(markerNumber=r_t, load=0.0)),  # hip on the thigh

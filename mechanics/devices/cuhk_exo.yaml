@@ -38,6 +38,7 @@ joints:
   ankle_max_deg: {value: 15.0, unit: deg, source: "REFERENCE: passive ankle, dorsiflexion 0..15 deg"}
   ankle_stiffness_Nm_per_rad: {value: 30.0, unit: N m/rad, source: "estimate: passive ankle return spring"}
   ankle_damping_Nms_per_rad: {value: 2.0, unit: N m s/rad, source: "estimate"}
+  ankle_neutral_deg: {value: 0.0, unit: deg, source: "estimate: neutral of the passive ankle spring (0 = foot perpendicular to the shank); > 0 lifts the toes of the swinging foot (a dorsiflexion-assist spring, bench/cuhk_exo_walk.py --ankle-neutral; docs/decisions.md, Round 3)"}
   stop_stiffness_Nm_per_rad: {value: 2.0e+4, unit: N m/rad, source: "estimate: mechanical end stops"}
   stop_damping_Nms_per_rad: {value: 100.0, unit: N m s/rad, source: "estimate"}
 
