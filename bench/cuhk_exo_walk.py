@@ -51,9 +51,38 @@ Round 2 options (all off by default; same doc section, "round 2"):
 * model parameters without a model change: ``--ankle-min`` (plantar stop, deg),
   ``--standing-lean`` (deg).
 
+Round 3 options (all off by default; docs/decisions.md, "Round 3"):
+
+* ``--com-law kx kv frac_slsp frac_dlsp`` (+ ``--com-min-push``, ``--com-slsp-end``): the
+  COM LAW, which walks.  The crutches act as a COP regulator instead of a trunk-pitch law:
+  the planted crutches ahead of the COM share the lever-rule load that holds the COM where
+  it is, over the stance ankle (SLSP) or the front ankle (DLSP, standing), plus a PD on the
+  COM to x_f + frac (tips - x_f).  It pushes at least com_min_push W (0.02), so when the COM
+  is behind its target the crutches unload instead of rolling the body back.  Crutches
+  behind the COM get the minimum (or the pole law).  Best: ``--com-law 6000 1500 0.36 0.25``;
+* ``--pole frac kf df`` (+ ``--pole-com kx kv goal``, ``--pole-on line|com``,
+  ``--pole-phases``): POLING, a planted crutch whose push pitches the trunk forward (its line
+  of action passes behind the hip, or with ``com`` its tip is behind the COM) pushes
+  frac W + kf (pitch - desired) + df rate + kx (front ankle + goal - com_x) - kv com_vx;
+* ``--plan 'j:u0:u1:ref:ahead,...'``: a crutch plan replacing ``--windows``: swing crutch j
+  in [u0, u1) of the half cycle to ref + ahead, ref = ankle (front ankle) | hip | com at
+  lift-off; a crutch may swing twice (behind the COM to pole, then ahead); ``--tip-ref``
+  the reference of the default windows;
+* model parameters without a code change: ``--ankle-k`` (ankle spring, N m/rad),
+  ``--ankle-max`` (dorsiflexion stop, deg), ``--ankle-neutral`` (the spring's neutral, deg:
+  mechanics/cuhk_exo.py ``ankle_neutral_deg``, default 0), ``--wearer-kg`` (the odom mass
+  parameters p, r, q follow it, ``eight_link_mass_parameters``).
+
+Best command (10 steps, 66 kg; also 50 / 100 kg with ``--wearer-kg``)::
+
+    PYTHONPATH=. .venv/bin/python bench/cuhk_exo_walk.py --seconds 66 \
+        --axial force --shoulder pin --com-law 6000 1500 0.36 0.25
+
 Extra outputs: front_advance (front ankle advance per step), gate_held_s, peak shoulder /
 propulsion torque, peak tip |F_x| and |F_x| / F_n (also without the last second before a
-fall: tip_fx_mu_fn_before_fall = max |F_x|, max |F_x| / F_n, max F_n).
+fall: tip_fx_mu_fn_before_fall = max |F_x|, max |F_x| / F_n, max F_n), tip_at_mu_<state>_s
+(time a loaded tip spends at its friction limit, by crutch state), pitch_range_deg (walking,
+before a fall).
 
 Usage (one simulation at a time)::
 
