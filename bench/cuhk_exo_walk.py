@@ -51,9 +51,38 @@ Round 2 options (all off by default; same doc section, "round 2"):
 * model parameters without a model change: ``--ankle-min`` (plantar stop, deg),
   ``--standing-lean`` (deg).
 
+Round 3 options (all off by default; docs/decisions.md, "Round 3"):
+
+* ``--com-law kx kv frac_slsp frac_dlsp`` (+ ``--com-min-push``, ``--com-slsp-end``): the
+  COM LAW, which walks.  The crutches act as a COP regulator instead of a trunk-pitch law:
+  the planted crutches ahead of the COM share the lever-rule load that holds the COM where
+  it is, over the stance ankle (SLSP) or the front ankle (DLSP, standing), plus a PD on the
+  COM to x_f + frac (tips - x_f).  It pushes at least com_min_push W (0.02), so when the COM
+  is behind its target the crutches unload instead of rolling the body back.  Crutches
+  behind the COM get the minimum (or the pole law).  Best: ``--com-law 6000 1500 0.36 0.25``;
+* ``--pole frac kf df`` (+ ``--pole-com kx kv goal``, ``--pole-on line|com``,
+  ``--pole-phases``): POLING, a planted crutch whose push pitches the trunk forward (its line
+  of action passes behind the hip, or with ``com`` its tip is behind the COM) pushes
+  frac W + kf (pitch - desired) + df rate + kx (front ankle + goal - com_x) - kv com_vx;
+* ``--plan 'j:u0:u1:ref:ahead,...'``: a crutch plan replacing ``--windows``: swing crutch j
+  in [u0, u1) of the half cycle to ref + ahead, ref = ankle (front ankle) | hip | com at
+  lift-off; a crutch may swing twice (behind the COM to pole, then ahead); ``--tip-ref``
+  the reference of the default windows;
+* model parameters without a code change: ``--ankle-k`` (ankle spring, N m/rad),
+  ``--ankle-max`` (dorsiflexion stop, deg), ``--ankle-neutral`` (the spring's neutral, deg:
+  mechanics/cuhk_exo.py ``ankle_neutral_deg``, default 0), ``--wearer-kg`` (the odom mass
+  parameters p, r, q follow it, ``eight_link_mass_parameters``).
+
+Best command (10 steps, 66 kg; also 50 / 100 kg with ``--wearer-kg``)::
+
+    PYTHONPATH=. .venv/bin/python bench/cuhk_exo_walk.py --seconds 66 \
+        --axial force --shoulder pin --com-law 6000 1500 0.36 0.25
+
 Extra outputs: front_advance (front ankle advance per step), gate_held_s, peak shoulder /
 propulsion torque, peak tip |F_x| and |F_x| / F_n (also without the last second before a
-fall: tip_fx_mu_fn_before_fall = max |F_x|, max |F_x| / F_n, max F_n).
+fall: tip_fx_mu_fn_before_fall = max |F_x|, max |F_x| / F_n, max F_n), tip_at_mu_<state>_s
+(time a loaded tip spends at its friction limit, by crutch state), pitch_range_deg (walking,
+before a fall).
 
 Usage (one simulation at a time)::
 
@@ -74,7 +103,7 @@ import math
 import time
 from dataclasses import asdict, dataclass, replace
 
-from controller.odom import DLSP, MODE_WALK, Odom, OdomParams
+from controller.odom import DLSP, MODE_WALK, Odom, OdomParams, eight_link_mass_parameters
 from mechanics.cuhk_exo import CuhkExo, CuhkExoParams
 
 H = 1e-3
@@ -177,6 +206,35 @@ class ArmParams:
     front_knee_u0: float = 0.30  # of the half cycle (the swing foot has landed)
     standing_lean_deg: float | None = None  # None: the yaml's (4 deg)
     ankle_min_deg: float | None = None  # None: the yaml's plantarflexion stop (-10 deg)
+    # round 3 (docs/decisions.md, "Round 3"): model parameters without a model change
+    ankle_max_deg: float | None = None  # None: the yaml's dorsiflexion stop (15 deg)
+    ankle_k: float | None = None  # None: the yaml's passive ankle spring (30 N m/rad)
+    ankle_neutral_deg: float | None = None  # None: the yaml's spring neutral (0 deg)
+    # crutch swing target = reference x + tip_ahead_m, reference "ankle" (the front ankle,
+    # as before) | "hip" (the hip at lift-off) | "com" (the COM at lift-off)
+    tip_ref: str = "ankle"
+    # POLING (round 3): in DLSP (pole_phases "dlsp") or always ("all"), a planted crutch whose
+    # axial push pitches the trunk forward (its line of action passes behind the hip) pushes
+    # F = pole_push W + pole_kf (pitch - desired) + pole_df pitch_rate (more push when the
+    # trunk tips back), blended with the standard law over pole_blend_m of the lever arm
+    pole_push: float | None = None  # None = off
+    pole_kf: float = 2000.0  # N/rad
+    pole_df: float = 200.0  # N s/rad
+    pole_blend_m: float = 0.03
+    pole_phases: str = "dlsp"
+    pole_on: str = "line"  # "line": the push's line passes behind the hip; "com": tip behind COM
+    pole_kx: float = 0.0  # N/m on (front ankle + pole_goal_m - com_x): push until the COM is there
+    pole_kv: float = 0.0  # N s/m on com_vx
+    pole_goal_m: float = 0.0
+    # crutch plan (round 3): swings (crutch, u0, u1, reference, ahead) replacing ``windows``
+    # / ``tip_ref`` / ``tip_ahead_m``; a crutch may swing twice in a half cycle (e.g. back
+    # behind the COM to pole, then ahead for the next SLSP)
+    plan: tuple | None = None
+    # COM law (round 3, ``Walker.com_law_force``): (kx N/m, kv N s/m, frac SLSP, frac DLSP)
+    # replaces the pitch law of axial = "force" for the crutches ahead of the COM
+    com_law: tuple | None = None
+    com_min_push: float = 0.02
+    com_slsp_end: float | None = None  # SLSP target fraction at the end of SLSP (ramp)
     walk: bool = True
 
 
@@ -194,6 +252,16 @@ class Walker:
             )
         if arm.ankle_min_deg is not None:
             params = replace(params, joints=replace(params.joints, ankle_min_deg=arm.ankle_min_deg))
+        if arm.ankle_max_deg is not None:
+            params = replace(params, joints=replace(params.joints, ankle_max_deg=arm.ankle_max_deg))
+        if arm.ankle_neutral_deg is not None:
+            params = replace(
+                params, joints=replace(params.joints, ankle_neutral_deg=arm.ankle_neutral_deg)
+            )
+        if arm.ankle_k is not None:
+            params = replace(
+                params, joints=replace(params.joints, ankle_stiffness_Nm_per_rad=arm.ankle_k)
+            )
         self.m = m = CuhkExo(params)
         m.initialize(0.0)
         self.arm = arm
@@ -226,6 +294,8 @@ class Walker:
         self.g0 = g
         self.t_prop = [0.0, 0.0]  # propulsion shoulder torque per crutch (tip back +)
         self.t_shoulder = [0.0, 0.0]  # commanded shoulder spring torque k_s (set - rel)
+        self.done_plan = {}  # crutch-plan entry -> half-cycle index of its last swing
+        self.pole_b = [0.0, 0.0]  # poling: lever arm of the axial push about the hip (m)
 
     # -- geometry from the Exudyn state -------------------------------------------------
     def geometry(self):
@@ -261,23 +331,62 @@ class Walker:
         out["com_vx"] = mvx / mt
         return out
 
+    def com_law_force(self, g, j, in_dlsp, planted):
+        """COM law (round 3) for a planted crutch ahead of the COM: the lever-rule share of
+        the weight that holds the COM at x_f (stance ankle in SLSP, front ankle in DLSP and
+        standing) plus a PD on the COM to x_des = x_f + frac (tips - x_f), split over the
+        planted crutches ahead of the COM, as an axial force (/ cos of the crutch angle) --
+        pushing on tips ahead of the COM rolls the body back, so more push when the COM is
+        ahead of its target is the stable sign; minimum com_min_push W."""
+        a = self.arm
+        kx, kv, frac_s, frac_d = a.com_law
+        fx = self.m.y[20:22]
+        if self.support == DLSP or not a.walk:
+            x_f = max(fx)
+            frac = frac_d
+        else:
+            x_f = fx[self.support - 1]
+            frac = frac_s
+            if a.com_slsp_end is not None:  # the target moves through the area in SLSP
+                p = self.odom_p
+                sp = (self.half_u - p.swing_start) / (p.swing_end - p.swing_start)
+                frac = frac_s + (a.com_slsp_end - frac_s) * max(0.0, min(1.0, sp))
+        ahead = [k for k in planted if g["crutch"][k]["tip"][0] > g["com_x"]]
+        if j not in ahead:  # a crutch behind the COM: the minimum push (or the pole law)
+            return a.com_min_push * self.weight
+        x_t = sum(g["crutch"][k]["tip"][0] for k in ahead) / len(ahead)
+        span = max(0.05, x_t - x_f)
+        x_des = x_f + frac * span
+        fv = (
+            self.weight * max(0.0, g["com_x"] - x_f) / span
+            + kx * (g["com_x"] - x_des)
+            + kv * g["com_vx"]
+        )
+        c = max(0.3, math.cos(g["crutch"][j]["angle"]))
+        return max(a.com_min_push * self.weight, fv / len(ahead) / c)
+
     # -- the patient's arms -------------------------------------------------------------
     def arms(self, t, g, half_u, half_index, front_ankle_x):
         a, m = self.arm, self.m
         fn = m.y[18:20]
-        for j in range(2):  # lift-off decisions (DLSP windows), target chosen once here
-            w0, w1 = a.windows[j]
+        self.half_u = half_u
+        plan = a.plan or tuple(
+            (j, *a.windows[j], a.tip_ref, a.tip_ahead_m) for j in range(2)
+        )  # (crutch, u0, u1, reference, ahead): the default = one swing per crutch
+        for idx, (j, w0, w1, ref_name, ahead) in enumerate(plan):
+            # lift-off decisions (DLSP windows), target chosen once here
             if (
                 a.walk
                 and self.state[j] == "planted"
                 and w0 <= half_u < w1
-                and self.done_u[j] != half_index
+                and self.done_plan.get(idx) != half_index
             ):
                 tip = g["crutch"][j]["tip"]
                 self.state[j] = "swing"
-                self.done_u[j] = half_index
+                self.done_plan[idx] = half_index
                 dur = (w1 - w0) * 2.0 * self.odom_p.step_period_s
-                self.swing[j] = (t, dur, tip, (front_ankle_x + a.tip_ahead_m, -a.press_m))
+                ref = {"ankle": front_ankle_x, "hip": g["hip"][0], "com": g["com_x"]}[ref_name]
+                self.swing[j] = (t, dur, tip, (ref + ahead, -a.press_m))
         planted = [j for j in range(2) if self.state[j] == "planted"]
         for j in range(2):  # the force law needs a soft hand damper while planted
             d = (
@@ -394,6 +503,26 @@ class Walker:
                 kf = a.kf_dlsp if (in_dlsp and a.kf_dlsp is not None) else a.kf_pitch
                 pf = a.push_dlsp if (in_dlsp and a.push_dlsp is not None) else a.push_fraction
                 f = pf * self.weight + kf * (pd - g["pitch"]) - a.df_pitch * g["pitch_rate"]
+                if a.com_law is not None:
+                    f = self.com_law_force(g, j, in_dlsp, planted)
+                if a.pole_push is not None and (in_dlsp or (a.pole_phases == "all" and a.walk)):
+                    # POLING: the push's line of action (tip -> shoulder) passes behind the
+                    # hip (lever arm b < 0: the push pitches the trunk FORWARD), so push MORE
+                    # when the trunk pitches back; blended in over pole_blend_m of b
+                    hip, tip = g["hip"], cj["tip"]
+                    b = (tip[0] - hip[0]) * (-e[1]) - (tip[1] - hip[1]) * (-e[0])
+                    if a.pole_on == "com":  # the tip behind the COM (whole-body moment)
+                        b = tip[0] - g["com_x"]
+                    sb = max(0.0, min(1.0, -b / a.pole_blend_m))
+                    self.pole_b[j] = b
+                    fp = (
+                        a.pole_push * self.weight
+                        + a.pole_kx * (front_ankle_x + a.pole_goal_m - g["com_x"])
+                        - a.pole_kv * g["com_vx"]
+                        + a.pole_kf * (g["pitch"] - pd)
+                        + a.pole_df * g["pitch_rate"]
+                    )
+                    f = (1.0 - sb) * f + sb * fp
                 if a.push_for_torque:  # push enough for the tip friction to hold the torque
                     f = max(f, abs(self.extra_raw[j]) / (a.friction_use * self.L))
                 f = max(0.0, min(a.push_max_fraction * self.weight, f))
@@ -413,9 +542,9 @@ class Walker:
         return tau_trunk
 
 
-def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=None):
+def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=None, wearer_kg=66.0):
     wall0 = time.perf_counter()
-    w = Walker(arm, odom)
+    w = Walker(arm, odom, wearer_kg=wearer_kg)
     m, ctl = w.m, w.ctl
     n = round(seconds / H)
     per = odom.step_period_s
@@ -567,11 +696,19 @@ def run(arm: ArmParams, odom: OdomParams, seconds: float, verbose=True, trace=No
             stats["peak_tau"][i] = max(stats["peak_tau"][i], abs(tau[i]))
             stats["peak_pow"][i] = max(stats["peak_pow"][i], abs(tau[i] * qd[i]))
         stats["com_min"] = min(stats["com_min"], g["com_y"])
+        if mode == MODE_WALK and not stats["fell_at"]:
+            pr = stats.setdefault("pitch_range_deg", [99.0, -99.0])
+            pr[0] = min(pr[0], round(math.degrees(g["pitch"]), 1))
+            pr[1] = max(pr[1], round(math.degrees(g["pitch"]), 1))
         for j in range(2):
             stats["peak_shoulder_Nm"] = max(stats["peak_shoulder_Nm"], abs(w.t_shoulder[j]))
             stats["peak_prop_Nm"] = max(stats["peak_prop_Nm"], abs(w.t_prop[j]))
             fx, fy = m._crutches[j]["tip"].force()
             if fy > 20.0:
+                if abs(fx) >= 0.95 * m.params.contact.friction_coefficient * fy:
+                    # a loaded tip at its friction limit (sliding), by crutch state
+                    key = f"tip_at_mu_{w.state[j]}_s"
+                    stats[key] = round(stats.get(key, 0.0) + H, 3)
                 stats["peak_tip_fx_N"] = max(stats["peak_tip_fx_N"], abs(fx))
                 stats["peak_tip_mu"] = max(stats["peak_tip_mu"], abs(fx) / fy)
                 b = int(t * 10.0)  # 0.1 s bins, to leave out the fall
@@ -777,6 +914,46 @@ def main():
     ap.add_argument("--brake", type=float, default=0.0, help="DLSP shoulder torque, N m")
     ap.add_argument("--front-knee", type=float, default=0.0, help="deg, DLSP front knee")
     ap.add_argument("--ankle-min", type=float, default=None, help="plantar stop, deg")
+    ap.add_argument("--ankle-max", type=float, default=None, help="dorsiflexion stop, deg")
+    ap.add_argument("--ankle-k", type=float, default=None, help="ankle spring, N m/rad")
+    ap.add_argument("--ankle-neutral", type=float, default=None, help="ankle spring neutral, deg")
+    ap.add_argument("--tip-ref", default=ArmParams.tip_ref, help="ankle | hip | com")
+    ap.add_argument(
+        "--wearer-kg",
+        type=float,
+        default=66.0,
+        help="wearer mass (the odom mass parameters p, r, q follow it)",
+    )
+    ap.add_argument(
+        "--pole",
+        type=float,
+        nargs=3,
+        default=None,
+        help="poling push: fraction of W, kf [N/rad], df [N s/rad]",
+    )
+    ap.add_argument("--pole-phases", default=ArmParams.pole_phases)
+    ap.add_argument("--pole-on", default=ArmParams.pole_on, help="line | com")
+    ap.add_argument(
+        "--pole-com",
+        type=float,
+        nargs=3,
+        default=(0.0, 0.0, 0.0),
+        help="poling push on the COM: kx [N/m], kv [N s/m], goal [m ahead of the front ankle]",
+    )
+    ap.add_argument(
+        "--com-law",
+        type=float,
+        nargs=4,
+        default=None,
+        help="crutch COM law: kx [N/m] kv [N s/m] frac_slsp frac_dlsp",
+    )
+    ap.add_argument("--com-min-push", type=float, default=ArmParams.com_min_push)
+    ap.add_argument("--com-slsp-end", type=float, default=None, help="SLSP target ramp end")
+    ap.add_argument(
+        "--plan",
+        default=None,
+        help="crutch plan 'j:u0:u1:ref:ahead,...' (ref ankle|hip|com), replaces --windows",
+    )
     ap.add_argument("--trace", default=None, help="write a 50 Hz trace (json) here")
     a = ap.parse_args()
     arm = ArmParams(
@@ -821,6 +998,27 @@ def main():
         gate_com_m=a.gate[1],
         gate_max_s=a.gate[2],
         ankle_min_deg=a.ankle_min,
+        ankle_max_deg=a.ankle_max,
+        ankle_k=a.ankle_k,
+        ankle_neutral_deg=a.ankle_neutral,
+        tip_ref=a.tip_ref,
+        pole_push=None if a.pole is None else a.pole[0],
+        pole_kf=ArmParams.pole_kf if a.pole is None else a.pole[1],
+        pole_df=ArmParams.pole_df if a.pole is None else a.pole[2],
+        pole_phases=a.pole_phases,
+        pole_on=a.pole_on,
+        com_law=None if a.com_law is None else tuple(a.com_law),
+        com_min_push=a.com_min_push,
+        com_slsp_end=a.com_slsp_end,
+        pole_kx=a.pole_com[0],
+        pole_kv=a.pole_com[1],
+        pole_goal_m=a.pole_com[2],
+        plan=None
+        if a.plan is None
+        else tuple(
+            (int(j), float(u0), float(u1), ref, float(x))
+            for j, u0, u1, ref, x in (e.split(":") for e in a.plan.split(","))
+        ),
         front_knee_deg=a.front_knee,
         brake_Nm=a.brake,
         kf_dlsp=a.kf_dlsp,
@@ -846,7 +1044,10 @@ def main():
     if a.dlsp_area:
         odom = replace(odom, dlsp_area_low=a.dlsp_area[0], dlsp_area_high=a.dlsp_area[1])
     trace = [] if a.trace else None
-    stats = run(arm, odom, a.seconds, trace=trace)
+    if a.wearer_kg != 66.0:  # the controller's mass model follows the wearer (defaults: 66)
+        p_kgm, r_kgm, q_kg = eight_link_mass_parameters(a.wearer_kg)
+        odom = replace(odom, p_kgm=round(p_kgm, 3), r_kgm=round(r_kgm, 3), q_kg=round(q_kg, 1))
+    stats = run(arm, odom, a.seconds, trace=trace, wearer_kg=a.wearer_kg)
     stats["arm"] = asdict(arm)
     print(json.dumps({k: v for k, v in stats.items() if k != "arm"}))
     if a.trace:
