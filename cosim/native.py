@@ -35,7 +35,8 @@ def _build(name: str) -> ModuleType | None:
     so = HERE / "build" / (mod + (sysconfig.get_config_var("EXT_SUFFIX") or ".so"))
     cc = os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
     include = sysconfig.get_paths().get("include")
-    if not so.is_file() or so.stat().st_mtime < src.stat().st_mtime:
+    newest = max(f.stat().st_mtime for f in (src, *HERE.glob("*.h")))  # slots.h
+    if not so.is_file() or so.stat().st_mtime < newest:
         if cc is None or not include or not (Path(include) / "Python.h").is_file():
             return None
         try:
@@ -100,3 +101,9 @@ def wiring() -> ModuleType | None:
     """The ``_wiring`` extension (cosim/native/wiring.c: the master's port copies in one
     call), or None: use the Python loop (cosim/master.py ``_copy``)."""
     return _module("wiring")
+
+
+def battery() -> ModuleType | None:
+    """The ``_battery`` extension (cosim/native/battery.c: Battery.step and outputs), or
+    None: use the Python code."""
+    return _module("battery")

@@ -69,6 +69,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import ClassVar
 
+from cosim.native import battery
 from electrical.parameters import ParamSource, check
 from electrical.thermal import FirstOrderThermal
 
@@ -276,6 +277,58 @@ class Battery:
     the end of every step, so the query methods are plain arithmetic.
     """
 
+    # slots: the C twin of step / outputs (cosim/native/battery.c) reads and writes them by
+    # offset; the instance dict takes anything else
+    __slots__ = (
+        "_a1",
+        "_a2",
+        "_b_th",
+        "_c1",
+        "_c2",
+        "_c_th",
+        "_cutoff",
+        "_d0",
+        "_ds",
+        "_dudt",
+        "_e_0",
+        "_e_full",
+        "_ea_r",
+        "_eta",
+        "_f",
+        "_f_a",
+        "_g0",
+        "_g_th",
+        "_h",
+        "_heat",
+        "_hi",
+        "_inv_ns",
+        "_inv_tref",
+        "_lo",
+        "_ocv",
+        "_q_C",
+        "_r0",
+        "_r0_ref",
+        "_r1_ref",
+        "_r2_ref",
+        "_ref",
+        "_s0",
+        "_soc",
+        "_soc_c",
+        "_ss",
+        "_tau1",
+        "_tau2",
+        "_tref",
+        "_v0",
+        "_v1",
+        "_v2",
+        "_v_cell",
+        "_v_cut",
+        "_vs",
+        "p",
+        "thermal",
+        "__dict__",
+    )
+
     def __init__(self, params: BatteryParams, soc0: float = 1.0, t0_degC: float = 25.0):
         self.p = params
         self._q_C = params.capacity_C
@@ -443,6 +496,8 @@ class Battery:
         For the component's per-step outputs (electrical/system.py): the same expressions
         as the properties of those names, without six property calls every 1 ms step.
         """
+        if _c is not None:  # the same expressions in C (cosim/native/battery.c)
+            return _c.outputs(self)
         soc = self._soc
         x = soc - self._ref
         e_left = self._q_C * (self._g0 + x * (self._v0 + 0.5 * self._vs * x)) - self._e_0
@@ -522,7 +577,11 @@ class Battery:
         Runs every 1 ms for hours, so it is written out flat: plain float arithmetic, the
         table segment cached (SOC moves slowly), exp(-h / tau_k) recomputed only when h or
         the factor f change, the thermal node's exact step (FirstOrderThermal) inlined.
+        The same statements run in C when the helper is built (cosim/native/battery.c).
         """
+        if _c is not None:
+            _c.step(self, i_A, h, t_amb_degC)
+            return
         f = self._f
         # tau_k = tau_k,ref f: refresh the ZOH factors when h changes or f has drifted by
         # 1e-6 (f follows T every step; a 1e-6 error in tau is immaterial, and the heat is
@@ -625,3 +684,6 @@ class Battery:
             v -= u + (v_k - u) * math.exp(-dt / (tau * f))
         f_end = self.p.resistance_factor(soc, self.thermal.t_degC)
         return (v - self._r0_ref * f_end * i_max_A) / self.p.cells_in_series
+
+
+_c = battery()  # the C twin of Battery.step / outputs; None: the Python code

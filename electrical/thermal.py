@@ -21,6 +21,8 @@ from electrical.parameters import check
 class FirstOrderThermal:
     """C dT/dt = P - G (T - T_amb)."""
 
+    __slots__ = ("c", "g", "t_degC", "_h", "_a", "__dict__")  # t_degC: cosim/native/battery.c
+
     def __init__(self, capacitance_J_per_K: float, conductance_W_per_K: float, t0_degC: float):
         check(capacitance_J_per_K > 0.0, "thermal capacitance must be > 0 J/K")
         check(conductance_W_per_K > 0.0, "thermal conductance must be > 0 W/K")

@@ -31,6 +31,7 @@
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 #include <structmember.h>
+#include "slots.h"
 #include <stdint.h>
 #include <string.h>
 
@@ -834,100 +835,6 @@ out:
     return res;
 }
 
-/* ---- attribute access by member slot: the objects of the bus's and the DBC nodes' hot
- * paths (CanBus, _Pattern, DriveNode, ControllerNode in cosim/can_bus.py / can_nodes.py)
- * declare __slots__, so an attribute is a pointer at a fixed offset of the object.  Each
- * attribute name caches the offset for the type it last saw (checked at every access); an
- * object without that member slot takes the generic lookup, so any object works, only
- * slower.  (Measured: the generic PyObject_GetAttr of an instance-dict attribute costs as
- * much as Python 3.11's specialised bytecode, so C twins pay off only with slots.) */
-typedef struct {
-    const char *s;
-    PyObject *name;
-    PyTypeObject *tp;
-    Py_ssize_t off; /* 0: no member slot in tp */
-} Attr;
-
-static void learn_attr(PyTypeObject *tp, Attr *a)
-{
-    PyObject *d = _PyType_Lookup(tp, a->name); /* borrowed */
-    a->off = 0;
-    if (d != NULL && Py_IS_TYPE(d, &PyMemberDescr_Type)) {
-        PyMemberDef *m = ((PyMemberDescrObject *)d)->d_member;
-        if (m->type == T_OBJECT_EX && !(m->flags & READONLY)) a->off = m->offset;
-    }
-    a->tp = tp;
-}
-
-/* new reference to o.<a>, or NULL with an exception set */
-static PyObject *aget(PyObject *o, Attr *a)
-{
-    if (Py_TYPE(o) != a->tp) learn_attr(Py_TYPE(o), a);
-    if (a->off) {
-        PyObject *v = *(PyObject **)((char *)o + a->off);
-        if (v != NULL) {
-            Py_INCREF(v);
-            return v;
-        }
-    }
-    return PyObject_GetAttr(o, a->name);
-}
-
-static int aset(PyObject *o, Attr *a, PyObject *v)
-{
-    if (Py_TYPE(o) != a->tp) learn_attr(Py_TYPE(o), a);
-    if (a->off) {
-        PyObject **p = (PyObject **)((char *)o + a->off), *old = *p;
-        Py_INCREF(v);
-        *p = v;
-        Py_XDECREF(old);
-        return 0;
-    }
-    return PyObject_SetAttr(o, a->name, v);
-}
-
-static long long aget_ll(PyObject *o, Attr *a, int *ok)
-{
-    PyObject *v = aget(o, a);
-    long long r;
-    if (v == NULL) {
-        *ok = 0;
-        return -1;
-    }
-    r = PyLong_AsLongLong(v);
-    Py_DECREF(v);
-    if (r == -1 && PyErr_Occurred()) *ok = 0;
-    return r;
-}
-
-static int aset_ll(PyObject *o, Attr *a, long long v)
-{
-    PyObject *x = PyLong_FromLongLong(v);
-    int r;
-    if (x == NULL) return -1;
-    r = aset(o, a, x);
-    Py_DECREF(x);
-    return r;
-}
-
-static int aadd_ll(PyObject *o, Attr *a, long long d) /* o.<a> += d */
-{
-    int ok = 1;
-    const long long v = aget_ll(o, a, &ok);
-    return ok ? aset_ll(o, a, v + d) : -1;
-}
-
-static int atruth(PyObject *o, Attr *a)
-{
-    PyObject *v = aget(o, a);
-    int r;
-    if (v == NULL) return -1;
-    r = v == Py_True ? 1 : v == Py_False ? 0 : PyObject_IsTrue(v);
-    Py_DECREF(v);
-    return r;
-}
-
-#define ATTR(n) static Attr A_##n = {#n, NULL, NULL, 0}
 /* CanBus */
 ATTR(_now_ns); ATTR(_batch_msgs); ATTR(_batch_key); ATTR(_idle); ATTR(_patterns); ATTR(_batch);
 ATTR(now); ATTR(name); ATTR(_free_ns); ATTR(frames_delivered); ATTR(bits_transmitted);
@@ -960,7 +867,7 @@ static Attr A_counted_misses_p = {"counted_misses", NULL, NULL, 0}; /* _Pattern'
 static int intern_attrs(void)
 {
     for (size_t i = 0; i < sizeof ATTRS / sizeof ATTRS[0]; i++)
-        if ((ATTRS[i]->name = PyUnicode_InternFromString(ATTRS[i]->s)) == NULL) return -1;
+        if (intern_attr(ATTRS[i]) < 0) return -1;
     A_counted_misses_p.name = A_counted_misses.name;
     Py_INCREF(A_counted_misses_p.name);
     return 0;
