@@ -107,3 +107,9 @@ def battery() -> ModuleType | None:
     """The ``_battery`` extension (cosim/native/battery.c: Battery.step and outputs), or
     None: use the Python code."""
     return _module("battery")
+
+
+def electrical_step() -> ModuleType | None:
+    """The ``_electrical_step`` extension (cosim/native/electrical_step.c: the tail of
+    ElectricalSystem.step), or None: use the Python statements."""
+    return _module("electrical_step")

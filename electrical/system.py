@@ -59,6 +59,7 @@ from typing import Any, ClassVar
 
 from cosim.component import Port, flat_size, port_offsets
 from cosim.errors import ConfigError, StepError
+from cosim.native import electrical_step
 from cosim.native import joints as native_joints
 from electrical.battery import Battery, BatteryParams
 from electrical.drive import DriveParams, MotorDrive
@@ -507,6 +508,8 @@ class ElectricalSystem:
         enabled = not bat.cutoff
         p_bus = self._actuators(enabled, t)
         p_chop = 0.0 if p_bus >= 0.0 else self._chopper(p_bus)
+        if _tail is not None and _tail(self, p_bus, p_chop, t, h):
+            return  # the statements below in C (cosim/native/electrical_step.c tail)
         i_b, sat = bat.bus_current(p_bus + p_chop)
         if sat and enabled:  # brown-out: latch the cutoff, drives off, recompute the step
             bat.trip()
@@ -961,3 +964,7 @@ class SourceWindow:
 
     def mean(self, total: float) -> float:
         return total / self.t
+
+
+# the tail of ElectricalSystem.step in C (None: the Python statements)
+_tail = getattr(electrical_step(), "tail", None)

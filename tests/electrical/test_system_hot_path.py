@@ -6,8 +6,10 @@ drive, gear, thermal and battery methods); every output, state and event must st
 bit identical over runs that visit every branch: current and voltage limits, overspeed,
 the i^2 t fold-back, regeneration and the brake chopper, backdriving, undervoltage cut-out
 and recovery, battery cutoff and brown-out, compliant gears, three different actuators,
-and a change of the step length (the cached ZOH factors).  Every test runs twice: with the
-C twin of the joint loops (cosim/native/joints.c, rigid gears) and with the Python loops.
+and a change of the step length (the cached ZOH factors).  Every test runs three times:
+with the C twins of the joint loops (cosim/native/joints.c, rigid gears) and of the step's
+tail (cosim/native/electrical_step.c), with the C joint loops and the Python tail, and all
+in Python.
 """
 
 import dataclasses
@@ -32,13 +34,17 @@ LIPE = ElectricalParams.from_yaml(LIPE_ELECTRICAL_YAML)
 MHLRR = ElectricalParams.from_yaml(PARTS_DIR / "mhlrr_electrical.yaml")
 
 
-@pytest.fixture(autouse=True, params=["native", "python"])
+@pytest.fixture(autouse=True, params=["native", "native_joints", "python"])
 def joint_loops(request, monkeypatch):
-    if request.param == "native" and native_joints() is None:
+    if request.param != "python" and native_joints() is None:
+        pytest.skip("the C helper cannot be built here")
+    if request.param == "native" and system_module._tail is None:
         pytest.skip("the C helper cannot be built here")
     if request.param == "python":
         monkeypatch.setattr(system_module, "native_joints", lambda: None)
-    return request.param
+    if request.param != "native":
+        monkeypatch.setattr(system_module, "_tail", None)
+    return "python" if request.param == "python" else "native"
 
 
 class MethodComposed(ElectricalSystem):

@@ -1,0 +1,220 @@
+/*
+ * _electrical_step: the tail of electrical/system.py ElectricalSystem.step in C, the same
+ * statements on the same objects (their slots, see slots.h): from the pack current to the
+ * outputs, for a step whose power the pack supplies and that starts no brake-chopper event.
+ * Compiled without fused multiply-add: the doubles are the Python ones
+ * (tests/electrical/test_system_hot_path.py runs every case both ways).
+ *
+ *   tail(sys, p_bus, p_chop, t, h) -> bool
+ *       True: done (the bookkeeping of the sinks, the battery step, the joints' slow states,
+ *       the outputs).  False, with nothing changed: the Python statements must run (the
+ *       pack cannot supply the power -- brown-out or error --, the chopper switches on, or an
+ *       object is not what the hot path expects).
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <structmember.h>
+#include "slots.h"
+
+ATTR(battery); ATTR(_chopping); ATTR(_p); ATTR(_e); ATTR(_e_c); ATTR(_e_batt); ATTR(params);
+ATTR(ambient_degC); ATTR(skin_temperature_fraction); ATTR(_native); ATTR(y); ATTR(_k_scalars);
+ATTR(_v_bus); ATTR(_i_b); ATTR(_win); ATTR(_ocv); ATTR(_v1); ATTR(_v2); ATTR(_r0); ATTR(_eta);
+ATTR(p); ATTR(cells_in_series); ATTR(step); ATTR(outputs); ATTR(update); ATTR(add);
+static Attr *ATTRS[] = {&A_battery, &A__chopping, &A__p, &A__e, &A__e_c, &A__e_batt,
+                        &A_params, &A_ambient_degC, &A_skin_temperature_fraction, &A__native,
+                        &A_y, &A__k_scalars, &A__v_bus, &A__i_b, &A__win, &A__ocv, &A__v1,
+                        &A__v2, &A__r0, &A__eta, &A_p, &A_cells_in_series, &A_step,
+                        &A_outputs, &A_update, &A_add};
+
+/* the sink names of electrical/system.py SINKS used here, interned */
+enum { K_BASE, K_DRIVE, K_CHOP, K_CU, K_FR, K_GEAR, K_COMP, K_MECH, K_BATT, N_K };
+static const char *KNAMES[N_K] = {"baseline",   "loss_drive", "loss_chopper",
+                                  "loss_copper", "loss_motor_friction", "loss_gear",
+                                  "compliance", "mech_joint", "loss_batt"};
+static PyObject *KEYS[N_K];
+
+static int dget(PyObject *d, int k, double *v) /* d[KEYS[k]] as a double: 0, or -1 */
+{
+    PyObject *x = PyDict_GetItemWithError(d, KEYS[k]); /* borrowed */
+    if (x == NULL) {
+        if (!PyErr_Occurred()) PyErr_SetObject(PyExc_KeyError, KEYS[k]);
+        return -1;
+    }
+    *v = PyFloat_AsDouble(x);
+    return *v == -1.0 && PyErr_Occurred() ? -1 : 0;
+}
+
+static int dset(PyObject *d, int k, double v)
+{
+    PyObject *x = PyFloat_FromDouble(v);
+    int r;
+    if (x == NULL) return -1;
+    r = PyDict_SetItem(d, KEYS[k], x);
+    Py_DECREF(x);
+    return r;
+}
+
+/* obj.<a>(args...) */
+static PyObject *call(PyObject *obj, Attr *a, PyObject *const *args, size_t n)
+{
+    PyObject *f = aget(obj, a), *r;
+    if (f == NULL) return NULL;
+    r = PyObject_Vectorcall(f, args, n, NULL);
+    Py_DECREF(f);
+    return r;
+}
+
+static PyObject *tail(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    (void)mod;
+    if (nargs != 5) {
+        PyErr_SetString(PyExc_TypeError, "tail(sys, p_bus, p_chop, t, h)");
+        return NULL;
+    }
+    PyObject *sys = args[0], *bat = NULL, *ps = NULL, *es = NULL, *params = NULL, *r = NULL;
+    PyObject *native = NULL, *win = NULL, *y = NULL, *ks = NULL, *out = NULL, *bp = NULL;
+    PyObject *tmp = NULL;
+    int ok = 1;
+    const double p_bus = PyFloat_AsDouble(args[1]), p_chop = PyFloat_AsDouble(args[2]);
+    const double h = PyFloat_AsDouble(args[4]);
+    if (PyErr_Occurred()) return NULL;
+    if ((bat = aget(sys, &A_battery)) == NULL || (ps = aget(sys, &A__p)) == NULL ||
+        (es = aget(sys, &A__e)) == NULL || (native = aget(sys, &A__native)) == NULL ||
+        (win = aget(sys, &A__win)) == NULL)
+        goto done;
+    const int chopping = atruth(sys, &A__chopping);
+    if (chopping < 0) goto done;
+    if (!PyDict_CheckExact(ps) || !PyDict_CheckExact(es) || native == Py_None ||
+        (p_chop > 0.0 && !chopping)) { /* a chopper event, or the Python joint updates */
+        r = Py_False;
+        goto done;
+    }
+    /* Battery.bus_current: solve_bus_current(P, OCV - v1 - v2, R0) */
+    const double ocv = aget_d(bat, &A__ocv, &ok), v1 = aget_d(bat, &A__v1, &ok);
+    const double v2 = aget_d(bat, &A__v2, &ok), r0 = aget_d(bat, &A__r0, &ok);
+    const double eta = aget_d(bat, &A__eta, &ok);
+    if (!ok) goto done;
+    const double pw = p_bus + p_chop, e_v = ocv - v1 - v2;
+    double i_b;
+    if (r0 <= 0.0) i_b = pw / e_v;
+    else {
+        const double disc = e_v * e_v - 4.0 * r0 * pw;
+        if (disc < 0.0) { /* saturated: brown-out or the error, in Python */
+            r = Py_False;
+            goto done;
+        }
+        i_b = 2.0 * pw / (e_v + sqrt(disc));
+    }
+    double pv[N_K];
+    for (int k = 0; k < N_K; k++)
+        if (k != K_CHOP && k != K_BATT && dget(ps, k, &pv[k]) < 0) goto done;
+    double ev[N_K];
+    for (int k = 0; k < N_K; k++)
+        if (dget(es, k, &ev[k]) < 0) goto done;
+    const double e_c = aget_d(sys, &A__e_c, &ok), e_batt = aget_d(sys, &A__e_batt, &ok);
+    if (!ok) goto done;
+    if ((params = aget(sys, &A_params)) == NULL) goto done;
+    const double t_amb = aget_d(params, &A_ambient_degC, &ok);
+    const double f_skin = aget_d(params, &A_skin_temperature_fraction, &ok);
+    if (!ok) goto done;
+    if ((bp = aget(bat, &A_p)) == NULL) goto done;
+    const double ns = aget_d(bp, &A_cells_in_series, &ok);
+    if (!ok) goto done;
+    /* from here on the statements of ElectricalSystem.step change the state */
+    if (aset(sys, &A__chopping, p_chop > 0.0 ? Py_True : Py_False) < 0) goto done;
+    const double v_bus = ocv - v1 - v2 - r0 * i_b;                  /* terminal_voltage */
+    const double p_chem = i_b >= 0.0 ? ocv * i_b : ocv * eta * i_b; /* chemical_power_W */
+    const double p_loss_batt = p_chem - v_bus * i_b;
+    if (dset(ps, K_CHOP, p_chop) < 0 || dset(ps, K_BATT, p_loss_batt) < 0) goto done;
+    pv[K_CHOP] = p_chop;
+    pv[K_BATT] = p_loss_batt;
+    static const int order[] = {K_BATT, K_BASE, K_DRIVE, K_CHOP, K_CU,
+                                K_FR,   K_GEAR, K_COMP,  K_MECH};
+    for (int j = 0; j < N_K; j++) {
+        const int k = order[j];
+        ev[k] += pv[k] * h;
+        if (dset(es, k, ev[k]) < 0) goto done;
+    }
+    const double de = p_chem * h - e_c; /* Kahan-compensated sum */
+    const double e = e_batt + de;
+    if (aset_d(sys, &A__e_c, (e - e_batt) - de) < 0 || aset_d(sys, &A__e_batt, e) < 0) goto done;
+    PyObject *a3[3] = {NULL, NULL, NULL};
+    if ((a3[0] = PyFloat_FromDouble(i_b)) == NULL) goto done;
+    a3[1] = args[4];
+    if ((a3[2] = PyFloat_FromDouble(t_amb)) == NULL) {
+        Py_DECREF(a3[0]);
+        goto done;
+    }
+    tmp = call(bat, &A_step, a3, 3); /* bat.step(i_b, h, t_amb) */
+    Py_DECREF(a3[0]);
+    Py_DECREF(a3[2]);
+    if (tmp == NULL) goto done;
+    Py_CLEAR(tmp);
+    PyObject *a4[4] = {args[3], NULL, NULL, NULL};
+    a4[1] = PyFloat_FromDouble(v_bus);
+    a4[2] = PyFloat_FromDouble(t_amb);
+    a4[3] = PyFloat_FromDouble(f_skin);
+    if (a4[1] && a4[2] && a4[3]) tmp = call(native, &A_update, a4, 4);
+    for (int k = 1; k < 4; k++) Py_XDECREF(a4[k]);
+    if (tmp == NULL) goto done;
+    Py_CLEAR(tmp);
+    if (aset_d(sys, &A__v_bus, v_bus) < 0 || aset_d(sys, &A__i_b, i_b) < 0) goto done;
+    if ((out = call(bat, &A_outputs, NULL, 0)) == NULL) goto done;
+    if (!PyTuple_Check(out) || PyTuple_GET_SIZE(out) != 6) {
+        PyErr_SetString(PyExc_TypeError, "tail: battery outputs");
+        goto done;
+    }
+    PyObject *o = out; /* soc, soe, ocv, cutoff, t_batt, e_rc */
+    tmp = Py_BuildValue(
+        "(dddOOOdd" "OOdddddddd" "ddddddddd" "O)", v_bus, v_bus / ns, i_b,
+        PyTuple_GET_ITEM(o, 0), PyTuple_GET_ITEM(o, 1), PyTuple_GET_ITEM(o, 2), v_bus * i_b, e,
+        PyTuple_GET_ITEM(o, 3), PyTuple_GET_ITEM(o, 4), pv[K_CU], pv[K_FR], pv[K_DRIVE],
+        pv[K_GEAR], p_chop, pv[K_COMP], p_loss_batt, pv[K_BASE], ev[K_BATT], ev[K_BASE],
+        ev[K_DRIVE], ev[K_CHOP], ev[K_CU], ev[K_FR], ev[K_GEAR], ev[K_COMP], ev[K_MECH],
+        PyTuple_GET_ITEM(o, 5));
+    if (tmp == NULL) goto done;
+    if ((y = aget(sys, &A_y)) == NULL || (ks = aget(sys, &A__k_scalars)) == NULL) goto done;
+    if (PyObject_SetItem(y, ks, tmp) < 0) goto done; /* y[self._k_scalars] = (...) */
+    Py_CLEAR(tmp);
+    if (win != Py_None) {
+        PyObject *a2[3] = {sys, NULL, args[4]};
+        if ((a2[1] = PyFloat_FromDouble(i_b)) == NULL) goto done;
+        tmp = call(win, &A_add, a2, 3);
+        Py_DECREF(a2[1]);
+        if (tmp == NULL) goto done;
+        Py_CLEAR(tmp);
+    }
+    r = Py_True;
+done:
+    Py_XINCREF(r);
+    Py_XDECREF(bat);
+    Py_XDECREF(ps);
+    Py_XDECREF(es);
+    Py_XDECREF(params);
+    Py_XDECREF(native);
+    Py_XDECREF(win);
+    Py_XDECREF(y);
+    Py_XDECREF(ks);
+    Py_XDECREF(out);
+    Py_XDECREF(bp);
+    Py_XDECREF(tmp);
+    return r;
+}
+
+static PyMethodDef methods[] = {
+    {"tail", (PyCFunction)(void (*)(void))tail, METH_FASTCALL,
+     "the tail of ElectricalSystem.step (see the source)"},
+    {NULL, NULL, 0, NULL}};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_electrical_step", NULL, -1,
+                                    methods, NULL, NULL, NULL, NULL};
+
+PyMODINIT_FUNC PyInit__electrical_step(void)
+{
+    for (size_t k = 0; k < sizeof ATTRS / sizeof ATTRS[0]; k++)
+        if (intern_attr(ATTRS[k]) < 0) return NULL;
+    for (int k = 0; k < N_K; k++)
+        if ((KEYS[k] = PyUnicode_InternFromString(KNAMES[k])) == NULL) return NULL;
+    return PyModule_Create(&module);
+}
