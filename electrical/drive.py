@@ -87,6 +87,27 @@ class DriveParams:
 class MotorDrive:
     """Drive state (i^2 t monitor) and the command/limit/power relations."""
 
+    # slots: enabled, i2t_A2, limited read and written by cosim/native/joints.c
+    __slots__ = (
+        "_a",
+        "_h",
+        "_i_cont2",
+        "_ksw",
+        "_m",
+        "_rd",
+        "_standby",
+        "_uv_off",
+        "_uv_on",
+        "_v0",
+        "amps_per_Nm",
+        "enabled",
+        "i2t_A2",
+        "limited",
+        "motor",
+        "p",
+        "__dict__",
+    )
+
     def __init__(self, params: DriveParams, motor: BldcMotor, gear_ratio: float):
         self.p = params
         self.motor = motor

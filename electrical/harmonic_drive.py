@@ -216,6 +216,9 @@ class AverageTorque:
     weighted by the input speed |n| (a gear at rest wears nothing); 0 before it has turned.
     """
 
+    # slots: _num, _den read and written by cosim/native/joints.c
+    __slots__ = ("_den", "_num", "__dict__")
+
     def __init__(self) -> None:
         self.reset()
 

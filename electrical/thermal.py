@@ -58,6 +58,21 @@ class TwoNodeThermal:
     positive R and C).
     """
 
+    # slots: t1_degC, t2_degC read and written by cosim/native/joints.c
+    __slots__ = (
+        "_a",
+        "_h",
+        "_phi",
+        "c1",
+        "c2",
+        "eigenvalues",
+        "r12",
+        "r2a",
+        "t1_degC",
+        "t2_degC",
+        "__dict__",
+    )
+
     def __init__(
         self,
         c1_J_per_K: float,

@@ -21,6 +21,8 @@
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 #include <math.h>
+#include <structmember.h>
+#include "slots.h"
 
 typedef struct {
     PyObject *thermal, *drive, *avg; /* owned */
@@ -43,7 +45,11 @@ typedef struct {
     double p_base, h;
 } Joints;
 
-static PyObject *s_t1, *s_t2, *s_i2t, *s_enabled, *s_limited, *s_num, *s_den;
+/* the parts' attributes, by member slot where the class has one (slots.h) */
+static Attr A_t1 = {"t1_degC", NULL, NULL, 0}, A_t2 = {"t2_degC", NULL, NULL, 0};
+static Attr A_i2t = {"i2t_A2", NULL, NULL, 0}, A_enabled = {"enabled", NULL, NULL, 0};
+static Attr A_limited = {"limited", NULL, NULL, 0}, A_num = {"_num", NULL, NULL, 0};
+static Attr A_den = {"_den", NULL, NULL, 0};
 static PyObject *s_on, *s_off, *s_joint, *s_vbus;
 
 static int get_d(PyObject *seq, Py_ssize_t i, double *out)
@@ -63,32 +69,16 @@ static int get_ds(PyObject *t, Py_ssize_t n, double **out)
     return 0;
 }
 
-static int attr_d(PyObject *o, PyObject *name, double *out)
+static int attr_d(PyObject *o, Attr *a, double *out)
 {
-    PyObject *v = PyObject_GetAttr(o, name);
-    if (v == NULL) return -1;
-    *out = PyFloat_AsDouble(v);
-    Py_DECREF(v);
-    return (*out == -1.0 && PyErr_Occurred()) ? -1 : 0;
+    int ok = 1;
+    *out = aget_d(o, a, &ok);
+    return ok ? 0 : -1;
 }
 
-static int set_d(PyObject *o, PyObject *name, double x)
-{
-    PyObject *v = PyFloat_FromDouble(x);
-    if (v == NULL) return -1;
-    int r = PyObject_SetAttr(o, name, v);
-    Py_DECREF(v);
-    return r;
-}
+static int set_d(PyObject *o, Attr *a, double x) { return aset_d(o, a, x); }
 
-static int attr_b(PyObject *o, PyObject *name)
-{
-    PyObject *v = PyObject_GetAttr(o, name);
-    if (v == NULL) return -1;
-    int r = PyObject_IsTrue(v);
-    Py_DECREF(v);
-    return r;
-}
+static int attr_b(PyObject *o, Attr *a) { return atruth(o, a); }
 
 /* list[i] = x (a new float; the list keeps its length) */
 static int put(PyObject *list, Py_ssize_t i, double x)
@@ -305,14 +295,14 @@ static PyObject *joints_actuators(Joints *self, PyObject *args)
         const double w_gear = qd;
         const double w = jt->ratio * w_gear;
         double t1;
-        if (attr_d(jt->thermal, s_t1, &t1) < 0) return NULL;
+        if (attr_d(jt->thermal, &A_t1, &t1) < 0) return NULL;
         const double r = jt->r_ref * (1.0 + jt->alpha * (t1 - jt->t_ref));
         double i, lim;
-        int d_en = enabled ? attr_b(jt->drive, s_enabled) : 0;
+        int d_en = enabled ? attr_b(jt->drive, &A_enabled) : 0;
         if (d_en < 0) return NULL;
         if (d_en) {
             double i2t;
-            if (attr_d(jt->drive, s_i2t, &i2t) < 0) return NULL;
+            if (attr_d(jt->drive, &A_i2t, &i2t) < 0) return NULL;
             i = tau_cmd * jt->amps;
             const double i_lim = i2t < jt->i_cont2 ? jt->i_peak : jt->i_cont;
             const double v_max = jt->st_m * v_bus;
@@ -331,7 +321,7 @@ static PyObject *joints_actuators(Joints *self, PyObject *args)
                 limited = 1;
             } else
                 limited = 0;
-            if (PyObject_SetAttr(jt->drive, s_limited, limited ? Py_True : Py_False) < 0)
+            if (aset(jt->drive, &A_limited, limited ? Py_True : Py_False) < 0)
                 return NULL;
             lim = limited ? 1.0 : 0.0;
         } else {
@@ -396,9 +386,9 @@ static PyObject *joints_update(Joints *self, PyObject *args)
         const double tau_j = item(L[1], j), p1 = item(L[5], j), pfr = item(L[6], j);
         const double cur = item(L[0], j), wm = item(L[2], j);
         double th1, th2, i2t, num, den;
-        if (PyErr_Occurred() || attr_d(jt->thermal, s_t1, &th1) < 0 ||
-            attr_d(jt->thermal, s_t2, &th2) < 0 || attr_d(jt->drive, s_i2t, &i2t) < 0 ||
-            attr_d(jt->avg, s_num, &num) < 0 || attr_d(jt->avg, s_den, &den) < 0)
+        if (PyErr_Occurred() || attr_d(jt->thermal, &A_t1, &th1) < 0 ||
+            attr_d(jt->thermal, &A_t2, &th2) < 0 || attr_d(jt->drive, &A_i2t, &i2t) < 0 ||
+            attr_d(jt->avg, &A_num, &num) < 0 || attr_d(jt->avg, &A_den, &den) < 0)
             return NULL;
         /* TwoNodeThermal.step: exact ZOH with the losses held over the step */
         const double s2 = t_amb + (p1 + pfr) * jt->r2a;
@@ -415,13 +405,13 @@ static PyObject *joints_update(Joints *self, PyObject *args)
         num += w_h * t_abs * t_abs * t_abs;
         den += w_h;
         /* MotorDrive.update_undervoltage */
-        const int was = attr_b(jt->drive, s_enabled);
+        const int was = attr_b(jt->drive, &A_enabled);
         if (was < 0) return NULL;
         const int en = was ? v_bus >= jt->uv_off : v_bus > jt->uv_on;
-        if (set_d(jt->thermal, s_t1, t1) < 0 || set_d(jt->thermal, s_t2, t2) < 0 ||
-            set_d(jt->drive, s_i2t, i2t) < 0 || set_d(jt->avg, s_num, num) < 0 ||
-            set_d(jt->avg, s_den, den) < 0 ||
-            PyObject_SetAttr(jt->drive, s_enabled, en ? Py_True : Py_False) < 0)
+        if (set_d(jt->thermal, &A_t1, t1) < 0 || set_d(jt->thermal, &A_t2, t2) < 0 ||
+            set_d(jt->drive, &A_i2t, i2t) < 0 || set_d(jt->avg, &A_num, num) < 0 ||
+            set_d(jt->avg, &A_den, den) < 0 ||
+            aset(jt->drive, &A_enabled, en ? Py_True : Py_False) < 0)
             return NULL;
         if (en != was) {
             PyObject *ev = Py_BuildValue("(dO{OnOd})", t + h, en ? s_on : s_off, s_joint,
@@ -477,13 +467,9 @@ PyMODINIT_FUNC PyInit__joints(void)
     if (m == NULL) return NULL;
 #define INTERN(var, s) \
     if ((var = PyUnicode_InternFromString(s)) == NULL) return NULL
-    INTERN(s_t1, "t1_degC");
-    INTERN(s_t2, "t2_degC");
-    INTERN(s_i2t, "i2t_A2");
-    INTERN(s_enabled, "enabled");
-    INTERN(s_limited, "limited");
-    INTERN(s_num, "_num");
-    INTERN(s_den, "_den");
+    Attr *attrs[] = {&A_t1, &A_t2, &A_i2t, &A_enabled, &A_limited, &A_num, &A_den};
+    for (size_t k = 0; k < sizeof attrs / sizeof attrs[0]; k++)
+        if (intern_attr(attrs[k]) < 0) return NULL;
     INTERN(s_on, "drive_enabled");
     INTERN(s_off, "drive_undervoltage");
     INTERN(s_joint, "joint");
