@@ -9,6 +9,9 @@ talks CAN itself).  The master's step calls ``link.begin_step`` (steps 1-2), ``l
 
 from __future__ import annotations
 
+import can
+
+from cosim import can_nodes
 from cosim.can_bus import CanBus
 from cosim.can_faults import FaultInjector
 from cosim.can_nodes import NEVER_NS, CanRouter
@@ -91,6 +94,7 @@ class NativeLink(BusLink):
         super().__init__(*base)
         self.ctrl_node = ctrl_node
         self._drive_nodes = tuple((i, drive_nodes[i]) for i in self.drives)
+        self._c_step: bool | None = None  # begin_step in C (set at the first step)
         self.router = CanRouter(
             [ctrl_node, *(d for _, d in self._drive_nodes), *extra], broadcast=(ctrl_node.sync_id,)
         )
@@ -102,6 +106,18 @@ class NativeLink(BusLink):
 
     def begin_step(self, t_ns: int, h_ns: int, mech_y, elec_y) -> None:
         self._babble(t_ns, h_ns)
+        if self._c_step is None:  # decided at the first step (instrumented nodes: Python)
+            nodes = (self.ctrl_node, *(d for _, d in self._drive_nodes))
+            plain = all(
+                "sync_frame" not in vars(n) and "feedback_frame" not in vars(n) for n in nodes
+            )
+            self._c_step = can_nodes._c_nodes is not None and plain
+        if self._c_step:  # the statements below in C (can_frames.c feedback_step)
+            can_nodes._c_nodes.feedback_step(
+                can.Message, self.send, self.ctrl_node, self._drive_nodes, self._index,
+                mech_y, elec_y, t_ns,
+            )  # fmt: skip
+            return
         send = self.send
         send(self.ctrl_node.sync_frame(t_ns), t_ns)
         iq, iqd, itau, itw = self._index

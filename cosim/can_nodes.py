@@ -435,7 +435,7 @@ class DriveNode:
                     can.Message, self, q, qd, tau_meas, winding_temp_degC, t_ns
                 )
             except ValueError as err:  # the encode's (a NaN), as below
-                raise StepError(f"{self.name}: {err}", t_ns / 1e9, self.name) from err
+                self._encode_failed(err, t_ns)
         self.check_timeout(t_ns)
         v = self._fb_values
         ia, iv, it, iw, istat = self._fb_idx
@@ -448,8 +448,12 @@ class DriveNode:
         try:
             data = fb.encode(v)
         except ValueError as err:
-            raise StepError(f"{self.name}: {err}", t_ns / 1e9, self.name) from err
+            self._encode_failed(err, t_ns)
         return _frame(t_ns / 1e9, fb.frame_id, fb.is_extended, data)
+
+    def _encode_failed(self, err: ValueError, t_ns: int) -> None:
+        """The feedback frame's encode refused a value (a NaN): the step fails."""
+        raise StepError(f"{self.name}: {err}", t_ns / 1e9, self.name) from err
 
     def on_frame(self, msg: can.Message, t_ns: int) -> None:
         """Take a delivered command frame (others are ignored)."""

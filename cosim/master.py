@@ -290,6 +290,7 @@ class Master:
         self.can_log_path = scenario.can_log_path()
         self.can_log: CanLog | None = None  # opened by run()
         self._frames_to = None  # /can recording (run())
+        self._one_link = None  # _deliver's short path (run())
         # called after every step with the global time (cosim/can_interface.py example)
         self.step_hooks: list = []
         self._offset_s = 0.0  # global minus fast clock (accelerated endurance)
@@ -301,6 +302,7 @@ class Master:
         mi = port_offsets(self.mech.input_ports)
         self._mi_tau = mi[dev.tau_port].start
         self._mi_belt = mi["belt_speed"].start if "belt_speed" in mi else None  # treadmill
+        self._ramp_s = scenario.gait.ramp_s
         self._mi_push = mi["push"].start if "push" in mi else None  # force on the trunk
         for i, ev in enumerate(scenario.events):
             if ev.action == "push" and self._mi_push is None:
@@ -574,6 +576,8 @@ class Master:
                 rec.close()
                 raise
         self._frames_to = self._frame_recording(rec)
+        quiet = len(self.links) == 1 and self.can_log is None and self._frames_to is None
+        self._one_link = self.links[0] if quiet else None  # _deliver's short path
         status, error, k, cut_off, failure = "completed", None, 0, False, None
         n_steps = sc.n_steps  # global steps (jumps of the accelerated mode count)
         record_every = sc.record_every  # a computed property: once, not every step
@@ -583,29 +587,39 @@ class Master:
         prog = RunProgress(console, sc.name, sc.duration_s, enabled=progress)
         wall0 = time.perf_counter()
         old_term = signal.signal(signal.SIGTERM, _raise_interrupt) if _main_thread() else None
+        # the loop's objects as locals (the lists are changed in place, never rebound)
+        h, h_ns, step, checks = self.h, self.h_ns, self._step, check_obs.update
+        events, phase_events, can_events = self._events, self._phase_events, self.can_events
+        elec_events, elec_y, e_cut, hooks = (
+            self.elec.events,
+            self.elec.y,
+            self._e_cut,
+            self.step_hooks,
+        )
+        event_lists = self._event_lists()
         try:
             self._board.start(0)  # CiA 402: drives power on (boot-up) with the main board
             self._record(rec, 0)
             prog.start()
             while k + off < n_steps:
-                self._step(k)
+                step(k)
                 k += 1
                 g = k + off  # global step at the end of this step
-                t_next = g * self.h
-                check_obs.update(t_next)
-                if cycles is not None and (rc := cycles.update(k * self.h, self.h)):
-                    rec.write_json("/cycles", g * self.h_ns, {**rc, "t_global_s": t_next})
+                t_next = g * h
+                checks(t_next)
+                if cycles is not None and (rc := cycles.update(k * h, h)):
+                    rec.write_json("/cycles", g * h_ns, {**rc, "t_global_s": t_next})
                 if k % record_every == 0:
-                    self._record(rec, g * self.h_ns)
-                if self._events and self._events[0].at_s <= t_next + 1e-12:
+                    self._record(rec, g * h_ns)
+                if events and events[0].at_s <= t_next + 1e-12:
                     self._fire_events(rec, t_next)
-                if self._phase_events:
+                if phase_events:
                     self._fire_phase_events(rec, t_next)
-                if self.elec.events:  # brake chopper, drive undervoltage transitions
-                    self._electrical_events(rec, off * self.h)
-                if self.can_events or self._bus_events_pending():
+                if elec_events:  # brake chopper, drive undervoltage transitions
+                    self._electrical_events(rec, off * h)
+                if can_events or any(event_lists):  # CAN faults and reactions
                     self._can_events(rec)
-                if self.elec.y[self._e_cut] > 0.5 and not cut_off:
+                if elec_y[e_cut] > 0.5 and not cut_off:
                     cut_off = True  # latched in the battery model: one event
                     rec.write_json(
                         "/events", g * self.h_ns, {"t_s": t_next, "kind": "battery_cutoff"}
@@ -629,7 +643,7 @@ class Master:
                         rec.write_json(
                             "/endurance", (k + off) * self.h_ns, asdict(jumps.records[-1])
                         )
-                for hook in self.step_hooks:  # user code, e.g. a python-can node
+                for hook in hooks:  # user code, e.g. a python-can node
                     hook(t_next)
                 if (k & 255) == 1:
                     prog.update(t_next)
@@ -907,6 +921,9 @@ class Master:
         With ``count_late``, commands arriving now (sent in the previous step) are late.
         The deliveries also go to the CAN log and the /can topic when enabled (merged in
         delivery-time order when there are several buses)."""
+        if self._one_link is not None:  # one bus, and its frames go nowhere else
+            self._one_link.advance(t_ns, count_late)
+            return
         seen = []
         for link in self.links:
             frames = link.advance(t_ns, count_late)
@@ -921,14 +938,16 @@ class Master:
         if self._frames_to is not None:
             self._frames_to(seen, t_step_ns)
 
-    def _bus_events_pending(self) -> bool:
+    def _event_lists(self) -> tuple[list, ...]:
+        """The event lists of the buses, fault injectors and protocol nodes (`_can_events`
+        empties them; any non-empty one means events are pending)."""
+        out = []
         for link in self.links:
-            if link.bus.events or (link.faults is not None and link.faults.events):
-                return True
-            for evs in link.node_events:
-                if evs:
-                    return True
-        return False
+            out.append(link.bus.events)
+            if link.faults is not None:
+                out.append(link.faults.events)
+            out += link.node_events
+        return tuple(out)
 
     def _feedback_watchdog(self, t_ns: int) -> None:
         board = self._board
@@ -1055,8 +1074,9 @@ class Master:
         elec.step(t, h)
         # 7. mechanics: the joint torques from the electrical model (harmonic drive output)
         copy(self._to_mech)
-        if self._mi_belt is not None:
-            self.mech.u[self._mi_belt] = self.belt_target * ramp(t, self.sc.gait.ramp_s)
+        if self._mi_belt is not None:  # the belt's start-up ramp (1 from its end on)
+            r = self._ramp_s
+            self.mech.u[self._mi_belt] = self.belt_target * (1.0 if t >= r else ramp(t, r))
         self.mech.step(t, h)
 
     def _record(self, rec: McapRecorder, t_ns: int) -> None:

@@ -850,7 +850,7 @@ ATTR(decode); ATTR(frame_id); ATTR(is_extended); ATTR(_cmd); ATTR(_cmd_values); 
 ATTR(rx_errors); ATTR(tau_setpoint_received); ATTR(last_counter); ATTR(counter_errors);
 ATTR(commands_received); ATTR(_fb_slots); ATTR(q); ATTR(qd); ATTR(tau_meas);
 ATTR(winding_temp_degC); ATTR(status); ATTR(frames_received); ATTR(last_feedback_ns);
-ATTR(_cmd_slots); ATTR(_counter);
+ATTR(_cmd_slots); ATTR(_counter); ATTR(_sync_id); ATTR(_sync_ext);
 static Attr *ATTRS[] = {
     &A__now_ns, &A__batch_msgs, &A__batch_key, &A__idle, &A__patterns, &A__batch, &A_now,
     &A_name, &A__free_ns, &A_frames_delivered, &A_bits_transmitted, &A__busy_done_ns,
@@ -861,7 +861,8 @@ static Attr *ATTRS[] = {
     &A_encode, &A_decode, &A_frame_id, &A_is_extended, &A__cmd, &A__cmd_values, &A__cmd_idx,
     &A_rx_errors, &A_tau_setpoint_received, &A_last_counter, &A_counter_errors,
     &A_commands_received, &A__fb_slots, &A_q, &A_qd, &A_tau_meas, &A_winding_temp_degC,
-    &A_status, &A_frames_received, &A_last_feedback_ns, &A__cmd_slots, &A__counter};
+    &A_status, &A_frames_received, &A_last_feedback_ns, &A__cmd_slots, &A__counter,
+    &A__sync_id, &A__sync_ext};
 static Attr A_counted_misses_p = {"counted_misses", NULL, NULL, 0}; /* _Pattern's */
 
 static int intern_attrs(void)
@@ -1389,6 +1390,87 @@ done:
     return r;
 }
 
+/* feedback_step(cls, send, ctrl_node, drive_nodes, index, mech_y, elec_y, t_ns):
+ * cosim/can_links.py NativeLink.begin_step after its babble: the main board's SYNC
+ * (ControllerNode.sync_frame) and each drive's feedback frame (drive_feedback above) with
+ * send(frame, t_ns); drive_nodes a tuple of (joint index, DriveNode), index the offsets
+ * (q, qd in mech_y; tau, winding temperature in elec_y).  A drive's encode error (a NaN)
+ * goes through its ``_encode_failed(err, t_ns)``, which raises the StepError of the Python
+ * path. */
+static PyObject *feedback_step(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    (void)mod;
+    if (nargs != 8 || !PyTuple_Check(args[3]) || !PyTuple_Check(args[4]) ||
+        PyTuple_GET_SIZE(args[4]) != 4) {
+        PyErr_SetString(PyExc_TypeError, "feedback_step(cls, send, ctrl_node, drive_nodes, "
+                                         "index: 4-tuple, mech_y, elec_y, t_ns)");
+        return NULL;
+    }
+    PyObject *cls = args[0], *send = args[1], *ctrl = args[2], *nodes = args[3];
+    PyObject *mech_y = args[5], *elec_y = args[6], *t_ns = args[7];
+    Py_ssize_t ix[4];
+    for (int k = 0; k < 4; k++)
+        if ((ix[k] = PyLong_AsSsize_t(PyTuple_GET_ITEM(args[4], k))) == -1 && PyErr_Occurred())
+            return NULL;
+    /* the SYNC: _frame(t_ns / 1e9, self._sync_id, self._sync_ext, bytearray()) */
+    PyObject *ts = seconds(t_ns), *sid = NULL, *sext = NULL, *empty = NULL, *m = NULL, *r;
+    if (ts != NULL && (sid = aget(ctrl, &A__sync_id)) != NULL &&
+        (sext = aget(ctrl, &A__sync_ext)) != NULL &&
+        (empty = PyByteArray_FromStringAndSize(NULL, 0)) != NULL) {
+        PyObject *a[5] = {cls, ts, sid, sext, empty};
+        m = message(NULL, a, 5);
+    }
+    Py_XDECREF(ts);
+    Py_XDECREF(sid);
+    Py_XDECREF(sext);
+    Py_XDECREF(empty);
+    if (m == NULL) return NULL;
+    PyObject *sa[2] = {m, t_ns};
+    r = PyObject_Vectorcall(send, sa, 2, NULL);
+    Py_DECREF(m);
+    if (r == NULL) return NULL;
+    Py_DECREF(r);
+    for (Py_ssize_t j = 0; j < PyTuple_GET_SIZE(nodes); j++) {
+        PyObject *e = PyTuple_GET_ITEM(nodes, j);
+        if (!PyTuple_Check(e) || PyTuple_GET_SIZE(e) != 2) {
+            PyErr_SetString(PyExc_TypeError, "feedback_step: drive_nodes");
+            return NULL;
+        }
+        const Py_ssize_t i = PyLong_AsSsize_t(PyTuple_GET_ITEM(e, 0));
+        if (i == -1 && PyErr_Occurred()) return NULL;
+        PyObject *d = PyTuple_GET_ITEM(e, 1);
+        PyObject *fa[7] = {cls, d, NULL, NULL, NULL, NULL, t_ns};
+        fa[2] = PySequence_GetItem(mech_y, ix[0] + i);
+        fa[3] = fa[2] ? PySequence_GetItem(mech_y, ix[1] + i) : NULL;
+        fa[4] = fa[3] ? PySequence_GetItem(elec_y, ix[2] + i) : NULL;
+        fa[5] = fa[4] ? PySequence_GetItem(elec_y, ix[3] + i) : NULL;
+        m = fa[5] ? drive_feedback(NULL, fa, 7) : NULL;
+        for (int k = 2; k < 6; k++) Py_XDECREF(fa[k]);
+        if (m == NULL) {
+            if (fa[5] != NULL && PyErr_ExceptionMatches(PyExc_ValueError)) {
+                PyObject *type, *value, *tb;
+                PyErr_Fetch(&type, &value, &tb);
+                PyErr_NormalizeException(&type, &value, &tb);
+                if (tb != NULL) PyException_SetTraceback(value, tb);
+                r = PyObject_CallMethod(d, "_encode_failed", "OO", value, t_ns);
+                Py_XDECREF(type);
+                Py_XDECREF(value);
+                Py_XDECREF(tb);
+                Py_XDECREF(r); /* it raises; a return is a bug of its own */
+                if (r != NULL)
+                    PyErr_SetString(PyExc_RuntimeError, "_encode_failed returned");
+            }
+            return NULL;
+        }
+        sa[0] = m;
+        r = PyObject_Vectorcall(send, sa, 2, NULL);
+        Py_DECREF(m);
+        if (r == NULL) return NULL;
+        Py_DECREF(r);
+    }
+    Py_RETURN_NONE;
+}
+
 /* route(single, dispatch, broadcast, frames, delivery_ns) -> (broadcast, unrouted):
  * cosim/can_nodes.py CanRouter.deliver's loop -- per frame in order: its one receiver
  * (``single``), else each of its receivers (``dispatch``), else counted as a broadcast id
@@ -1465,6 +1547,8 @@ static PyMethodDef methods[] = {
      "DriveNode.on_frame"},
     {"ctrl_feedback_in", (PyCFunction)(void (*)(void))ctrl_feedback_in, METH_FASTCALL,
      "ControllerNode.on_frame"},
+    {"feedback_step", (PyCFunction)(void (*)(void))feedback_step, METH_FASTCALL,
+     "NativeLink.begin_step after the babble (see the source)"},
     {"ctrl_commands", (PyCFunction)(void (*)(void))ctrl_commands, METH_FASTCALL,
      "ControllerNode.command_frames after its length check"},
     {NULL, NULL, 0, NULL}};

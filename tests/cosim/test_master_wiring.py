@@ -44,3 +44,39 @@ def test_c_copy_rejects_a_bad_plan_before_copying(c_copy):
     with pytest.raises(TypeError, match="entry 1"):
         c_copy(((dst, 1, src, 1), (dst, 0, (1.0,), 0)))
     assert dst == [0.0, 0.0]
+
+
+@pytest.mark.parametrize("use_c", [True, False], ids=["c", "python"])
+def test_a_nan_sensor_value_fails_the_step_naming_the_drive(tmp_path, monkeypatch, use_c):
+    """The feedback frames of a step (NativeLink.begin_step, in C: can_frames.c
+    feedback_step): a NaN joint angle fails the run with the drive's StepError, the same
+    message on both paths, and the MCAP keeps what was computed."""
+    import math
+
+    import cosim.can_nodes as cn
+    from cosim.errors import StepError
+    from cosim.results import read_run
+    from cosim.scenario import PROJECT_ROOT, load_scenario
+
+    if use_c and cn._c_nodes is None:
+        pytest.skip("no C helpers")
+    if not use_c:
+        monkeypatch.setattr(cn, "_c_nodes", None)
+    sc = load_scenario(PROJECT_ROOT / "scenarios" / "lipe_treadmill_quick.yaml")
+    sc = sc.model_copy(update={"duration_s": 0.05})
+    m = master.Master(sc, tmp_path / "nan.mcap")
+    step = m.mech.step
+
+    def poisoned(t, h):
+        step(t, h)
+        if t >= 0.02:
+            m.mech.y[m._m_q] = math.nan
+
+    m.mech.step = poisoned
+    with pytest.raises(StepError) as err:
+        m.run(progress=False)
+    assert str(err.value).startswith(
+        "t = 0.021 s: StepError: DRIVE_L: DriveFeedback_1.joint_angle is NaN"
+    )  # the step after the poisoned output: its feedback frames
+    assert err.value.component == "DRIVE_L"
+    assert read_run(tmp_path / "nan.mcap").last_json("/summary")["status"] == "failed"
