@@ -60,6 +60,7 @@ from cosim.component import Port
 from cosim.errors import ConfigError, InitError, StepError
 from mechanics.contact import BeltContactParams, Treadmill
 from mechanics.device_yaml import read_device_yaml, section_dataclass
+from mechanics.patient_arms import GaitClock, PatientArmParams, PatientArms
 from mechanics.segments import foot_with_plate, with_link
 from mechanics.stepping import SolverParams, StepSolver
 from mechanics.winter import winter_body
@@ -117,6 +118,7 @@ class CuhkExoParams:
     joints: JointParams = field(default_factory=JointParams)
     contact: BeltContactParams = field(default_factory=BeltContactParams)
     solver: SolverParams = field(default_factory=lambda: SolverParams(settle_time_s=1.0))
+    arms: PatientArmParams = field(default_factory=PatientArmParams)
 
     def __post_init__(self) -> None:
         problems = []
@@ -149,7 +151,9 @@ class CuhkExoParams:
         wearer_height_m: float = 1.70,
     ) -> CuhkExoParams:  # fmt: skip
         file = Path(path)
-        data = read_device_yaml(file, {"exoskeleton", "crutches", "joints", "contact", "solver"})
+        data = read_device_yaml(
+            file, {"exoskeleton", "crutches", "joints", "contact", "solver", "patient_arms"}
+        )
         try:
             return cls(
                 wearer_mass_kg=float(wearer_mass_kg),
@@ -159,6 +163,7 @@ class CuhkExoParams:
                 joints=section_dataclass(file, data, "joints", JointParams),
                 contact=section_dataclass(file, data, "contact", BeltContactParams),
                 solver=section_dataclass(file, data, "solver", SolverParams),
+                arms=section_dataclass(file, data, "patient_arms", PatientArmParams),
             )
         except ValueError as err:
             raise ConfigError(f"{file}: invalid parameter values: {err}") from err
@@ -183,6 +188,10 @@ _OUTPUTS = (
     Port("support_fn", 1, "N"),
     Port("trunk_pitch", 1, "rad"),
     Port("e_mech_J", 1, "J"),
+    Port("cog_y", 1, "m"),  # COM height above the ground
+    Port("front_foot_x", 1, "m"),  # the front ankle: max(foot_x), the walking progress
+    Port("arm_push", 2, "N"),  # patient arms (``patient_arms``): axial push per crutch
+    Port("crutch_swings", 1, "1"),  # ... crutch swings started so far
 )
 
 
@@ -201,7 +210,13 @@ class CuhkExo:
     input_ports = _INPUTS
     output_ports = _OUTPUTS
 
-    def __init__(self, params: CuhkExoParams, step_size_s: float = 1e-3, name: str = "mechanics"):
+    def __init__(
+        self,
+        params: CuhkExoParams,
+        step_size_s: float = 1e-3,
+        name: str = "mechanics",
+        patient_arms: GaitClock | None = None,
+    ):
         if not step_size_s > 0.0:
             raise ConfigError(f"{name}: step_size_s must be > 0, got {step_size_s}")
         self.params = params
@@ -226,6 +241,8 @@ class CuhkExo:
         self._mbs = None
         self._solver = None
         self.steps_taken = 0
+        self._arm_clock = patient_arms
+        self.arms: PatientArms | None = None
 
     @property
     def total_mass_kg(self) -> float:
@@ -427,6 +444,8 @@ class CuhkExo:
             raise InitError(f"{self.name}: building the Exudyn model failed: {err}") from err
         self.steps_taken = 0
         self._update_outputs()
+        if self._arm_clock is not None:  # the patient's arms drive crutch_angle / hand_offset
+            self.arms = PatientArms(self, self.params.arms, self._arm_clock, self.step_size_s)
 
     def _apply_torques(self, tau) -> None:
         mbs = self._mbs
@@ -446,6 +465,8 @@ class CuhkExo:
             )
         if self._solver is None:
             raise StepError(f"{self.name}: step() before initialize()", t, self.name)
+        if self.arms is not None:
+            self.arms.update(t)  # writes the crutch_angle and hand_offset inputs
         u = self.u
         for i in range(11):
             if not math.isfinite(u[i]):
@@ -474,7 +495,7 @@ class CuhkExo:
             raise
         self.steps_taken += 1
         self._update_outputs()
-        if not math.isfinite(self.y[-1]):
+        if not math.isfinite(self.y[27]):
             raise StepError(f"{self.name}: state became NaN/inf", t, self.name)
 
     def terminate(self) -> None:
@@ -535,14 +556,21 @@ class CuhkExo:
             mom += fy * x_tip
         y[22] = 0.5 * tips
         y[23] = mom / fy_sum if fy_sum > 0.0 else 0.0
-        e = m_tot = mx = 0.0
+        e = m_tot = mx = my_ = 0.0
         g = G_MPS2
         for i, m, inertia in self._bodies:
             x, yy = self._ref[i] + q[i], self._ref[i + 1] + q[i + 1]
             mx += m * x
+            my_ += m * yy
             m_tot += m
             e += 0.5 * (m * (v[i] ** 2 + v[i + 1] ** 2) + inertia * v[i + 2] ** 2) + m * g * yy
         y[24] = mx / m_tot
         y[25] = fy_sum
         y[26] = th_tr
         y[27] = e
+        y[28] = my_ / m_tot
+        y[29] = max(y[20], y[21])
+        arms = self.arms
+        if arms is not None:
+            y[30], y[31] = arms.f_push
+            y[32] = float(arms.swings)

@@ -55,3 +55,27 @@ solver:
   newton_relative_tolerance: {value: 1.0e-5, source: "as mechanics/devices/lipe.yaml"}
   jacobian_update_iterations: {value: 3, source: "as mechanics/devices/lipe.yaml"}
   settle_time_s: {value: 1.0, unit: s, source: "settle onto feet and crutches before the run (joints held by the initial PD)"}
+
+# The paraplegic wearer's arms (mechanics/patient_arms.py), used when the model is built with a
+# gait clock (the co-simulation preset cosim/devices.py ``cuhk_exo``); otherwise the inputs
+# crutch_angle / hand_offset are driven from outside (bench/cuhk_exo_walk.py, tests).  Not
+# published (REFERENCE.md has no patient model): the COM law of the walking trials, values of
+# bench/cuhk_exo_walk.py's best command (docs/decisions.md, "Round 3"), not refitted.
+patient_arms:
+  com_kx_N_per_m: {value: 6000.0, unit: N/m, source: "estimate: bench/cuhk_exo_walk.py --com-law 6000 (Round 3: 2000 falls standing)"}
+  com_kv_Ns_per_m: {value: 1500.0, unit: N s/m, source: "estimate: --com-law ... 1500 (Round 3: the damping is what makes it stand)"}
+  com_frac_slsp: {value: 0.36, source: "REFERENCE: desired COP point in SLSP 36 % of the stance foot -> crutch line"}
+  com_frac_dlsp: {value: 0.25, source: "estimate: --com-law ... 0.25 (Round 3: 0 falls standing)"}
+  min_push_fraction: {value: 0.02, source: "estimate: Round 3, minimum axial push per planted crutch / body weight"}
+  max_push_fraction: {value: 0.4, source: "estimate: Round 3, an arm pushes at most 0.4 W along a crutch"}
+  tip_ahead_m: {value: 0.35, unit: m, source: "estimate: as crutches.tip_ahead_m, new tip = front ankle + this"}
+  lift_m: {value: 0.06, unit: m, source: "estimate: crutch tip lift in its swing"}
+  press_m: {value: 0.005, unit: m, source: "estimate: the swing path ends this far below the ground"}
+  swing0_start_u: {value: 0.27, source: "estimate: left crutch swing in the DLSP (half-cycle phase u 0.25-0.5, REFERENCE)"}
+  swing0_end_u: {value: 0.37, source: "estimate"}
+  swing1_start_u: {value: 0.38, source: "estimate: then the right crutch (REFERENCE: crutches moved forward one after another in DLSP)"}
+  swing1_end_u: {value: 0.48, source: "estimate"}
+  land_speed_mps: {value: 0.05, unit: m/s, source: "estimate: lowering after the path until the tip carries"}
+  land_force_N: {value: 30.0, unit: N, source: "estimate: tip load that counts as planted"}
+  land_confirm_s: {value: 0.02, unit: s, source: "estimate: for this long"}
+  hand_damping_planted_Ns_per_m: {value: 200.0, unit: N s/m, source: "estimate: soft hand damper while pushing (with the 2000 of crutches.hand_damping the push does not arrive; docs/decisions.md)"}
