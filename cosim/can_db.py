@@ -5,8 +5,8 @@ Every device uses the same frame layout (cosim/can_nodes.py): a SYNC from the ma
 The signal layout is described once here (``FEEDBACK`` / ``COMMAND``); a device only names
 its drives.  ``dbc_text(device)`` renders the DBC file, which cantools parses back
 (strict) before anything uses it; the shipped ``cosim/dbc/<device>.dbc`` files are this
-output (``python -m cosim.can_db lipe > cosim/dbc/lipe.dbc``, the same for ``mhlrr`` and
-``autolee2``; a test keeps them equal).
+output (``python -m cosim.can_db lipe > cosim/dbc/lipe.dbc``, the same for ``mhlrr``,
+``autolee2`` and ``cuhk_exo``; a test keeps them equal).
 """
 
 from __future__ import annotations
@@ -148,6 +148,27 @@ DEVICES = {
                     ("ADP", "ankle dorsiflexion"),
                 )
             )  # fmt: skip
+        ),
+    ),
+    # CUHK-EXO (REFERENCE.md): the paper gives no bus; four drives at 1 kHz do not fit one
+    # classic 1 Mbit/s bus (DESIGN.md), so the scenario puts them on CAN FD (can.buses, as
+    # AutoLEE-II; docs/decisions.md, "CUHK-EXO preset").  Node order = odom's joint order.
+    "cuhk_exo": DeviceCanDesc(
+        version="cuhk_exo 1",
+        bus_comment=(
+            "CUHK-EXO drives, 4: node 1 left hip, 2 right hip, 3 left knee, 4 right knee (the "
+            "odom controller's joint order; flexion positive), standard 11-bit ids, all "
+            "signals little-endian (Intel); the same frame layout and identifier order as "
+            "every exocosim device: SYNC (0x080) < DriveFeedback (0x180+node) < DriveCommand "
+            "(0x200+node). Four drives at 1 kHz overload classic CAN at 1 Mbit/s: the "
+            "scenario runs them on CAN FD (can.buses)."
+        ),
+        ctrl_comment="Main controller (not named in the CUHK-EXO paper; ODOM at 50 Hz).",
+        drives=(
+            DriveDesc("DRIVE_HIP_L", "left hip", "Left hip drive, node 1 (DC motor drive)."),
+            DriveDesc("DRIVE_HIP_R", "right hip", "Right hip drive, node 2."),
+            DriveDesc("DRIVE_KNEE_L", "left knee", "Left knee drive, node 3."),
+            DriveDesc("DRIVE_KNEE_R", "right knee", "Right knee drive, node 4."),
         ),
     ),
 }

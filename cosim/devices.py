@@ -16,6 +16,9 @@ mhlrr      one-leg rehabilitation orthosis on its base          hip,     mode
 autolee2   3D self-balancing exoskeleton with its wearer on     12       foot_force,
            the ground (autolee2.py), standing in the            (6 per   foot_cop, zmp_x,
            controller's initial posture                         leg)     zmp_y, mode
+cuhk_exo   sagittal exoskeleton + paraplegic wearer on two      hips,    foot_x, crutch_x,
+           forearm crutches, overground (cuhk_exo.py), the      knees    cop_x, mode
+           patient's arms in the model (patient_arms.py)
 =========  ===================================================  =======  =================
 
 CANopen (``can.profile: cia402``, cosim/cia402.py): every drive is a CiA 402 node read from
@@ -114,6 +117,41 @@ def _autolee2(scenario, device: Device, step_s: float, **model_args):
     )
 
 
+def _cuhk_exo(scenario, device: Device, step_s: float):
+    """CUHK-EXO with the patient's arms inside the mechanics (mechanics/patient_arms.py).
+    The arms cannot read the controller: they follow the same metronome, a gait clock with
+    the odom controller's timing parameters (``step_period_s``, ``swing_start``,
+    ``swing_end``, ``first_swing``: the scenario's values, else odom's defaults) started when
+    the controller's walk mode starts -- at 0 with ``controller.mode: 1``, else at the first
+    ``set_mode`` event to 1 (None: the arms stand).  A later return to standing is not
+    followed (the patient keeps the metronome; documented limitation)."""
+    from controller.odom import MODE_WALK, OdomParams
+    from mechanics.cuhk_exo import CuhkExo, CuhkExoParams
+    from mechanics.patient_arms import GaitClock
+
+    d = scenario.body
+    params = CuhkExoParams.from_yaml(
+        device.mechanics_file,
+        wearer_mass_kg=d.mass_kg,
+        wearer_height_m=d.height_m if d.height_m is not None else 1.70,
+    )
+    cp, od = scenario.controller.parameters, OdomParams()
+    walk_start = 0.0 if scenario.controller.mode == MODE_WALK else None
+    if walk_start is None:
+        starts = [
+            e.at_s for e in scenario.events if e.action == "set_mode" and e.value == MODE_WALK
+        ]
+        walk_start = min(starts) if starts else None
+    clock = GaitClock(
+        step_period_s=float(cp.get("step_period_s", od.step_period_s)),
+        swing_start=float(cp.get("swing_start", od.swing_start)),
+        swing_end=float(cp.get("swing_end", od.swing_end)),
+        first_swing=int(cp.get("first_swing", od.first_swing)),
+        walk_start_s=walk_start,
+    )
+    return CuhkExo(params, step_size_s=step_s, patient_arms=clock)
+
+
 def _cia402_joint_od(
     rated_torque_Nm: float, gear_ratio: int, reflected_inertia_kgm2: float
 ) -> dict[tuple[int, int], int | float]:
@@ -159,6 +197,7 @@ FEET = ("l", "r")
 AUTOLEE2_JOINTS = tuple(
     f"{j}_{s}" for s in FEET for j in ("HAA", "HFE", "HEE", "KFE", "AIE", "ADP")
 )
+CUHK_JOINTS = ("hip_l", "hip_r", "knee_l", "knee_r")
 DEVICES: dict[str, Device] = {
     "lipe": Device(
         name="lipe",
@@ -215,5 +254,31 @@ DEVICES: dict[str, Device] = {
             ("rom_margin", None),
         ),
         build=_autolee2,
+    ),
+    "cuhk_exo": Device(
+        name="cuhk_exo",
+        mechanics_file=PROJECT_ROOT / "mechanics" / "devices" / "cuhk_exo.yaml",
+        electrical_file=PROJECT_ROOT / "electrical" / "parts" / "cuhk_exo_electrical.yaml",
+        dbc_file=PROJECT_ROOT / "cosim" / "dbc" / "cuhk_exo.dbc",
+        joints=CUHK_JOINTS,  # odom's contract order: L hip, R hip, L knee, R knee
+        angle_labels=(*CUHK_JOINTS, "ankle_l", "ankle_r"),  # ankles passive
+        tau_port="tau",
+        inputs=("foot_x", "crutch_x", "cop_x", "mode"),  # the mechanics outputs of that name
+        contact_ports=(
+            ("foot_fn", FEET),
+            ("sole_fn", ("heel_l", "ball_l", "heel_r", "ball_r")),
+            ("crutch_fn", FEET),
+            ("foot_x", FEET),
+            ("front_foot_x", None),
+            ("crutch_x", None),
+            ("cop_x", None),
+            ("cog_x", None),
+            ("cog_y", None),
+            ("support_fn", None),
+            ("trunk_pitch", None),
+            ("arm_push", FEET),
+            ("crutch_swings", None),
+        ),
+        build=_cuhk_exo,
     ),
 }

@@ -28,5 +28,5 @@ def test_twelve_drives_get_unique_ids_and_work_with_the_nodes():
     drive = DriveNode(db, node_id=12, joint_index=11)
     drive.on_frame(frames[11], 0)
     assert drive.tau_setpoint == pytest.approx(11.0)
-    with pytest.raises(KeyError, match="known: \\['autolee2', 'lipe', 'mhlrr'\\]"):
+    with pytest.raises(KeyError, match="known: \\['autolee2', 'cuhk_exo', 'lipe', 'mhlrr'\\]"):
         dbc_text("cuhk")
