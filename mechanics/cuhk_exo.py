@@ -21,6 +21,11 @@ Contact: heel and ball of each foot, and each crutch tip, against flat ground
 REFERENCE.md eqs. 3-8) and COG (link COMs, eq. 15) are outputs, as are the ankle and crutch-tip
 positions the ODOM controller needs.
 
+Patient arms (``patient_arms``: a :class:`mechanics.patient_arms.GaitClock`, default None):
+the wearer's arm law (mechanics/patient_arms.py, yaml section ``patient_arms``) then drives
+``crutch_angle`` / ``hand_offset`` itself at the start of every step (the co-simulation preset,
+cosim/devices.py ``cuhk_exo``); extra outputs ``arm_push`` and ``crutch_swings``.
+
 Diagnostic input ``trunk_torque`` (N m, counter-clockwise = the trunk pitches back; default
 0): an external torque on the trunk from nowhere -- not physical, for measuring what trunk
 pitch support a gait needs (bench/cuhk_exo_walk.py ``--ideal``; docs/decisions.md).
