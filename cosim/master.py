@@ -60,6 +60,7 @@ from controller.contract import ControllerSpec, check_controller, tunable_proble
 from controller.fmu_adapter import FmuController
 from controller.gait_reference import ramp
 from controller.shipped import shipped_fmu
+from cosim import can_nodes
 from cosim.can_bus import CanBus
 from cosim.can_faults import FaultInjector, FaultRule
 from cosim.can_interface import SimulatedCanInterface
@@ -1032,6 +1033,12 @@ class Master:
         plans = (*self._to_ctrl, *self._to_elec, *self._to_mech)
         lists = all(type(d) is list and type(s) is list for d, _, s, _ in plans)
         self._copy = _c_copy if _c_copy is not None and lists else _copy
+        c_drives = (
+            can_nodes._c_nodes is not None
+            and type(eu) is list
+            and all(type(d) is DriveNode for d in self.drives)
+        )  # CiA 402 drives have their own watchdog
+        self._setpoints = can_nodes._c_nodes.drive_setpoints if c_drives else _drive_setpoints
 
     def _step(self, k: int) -> None:
         """One communication step t = k*h -> t+h (numbered as in the module docstring)."""
@@ -1061,14 +1068,13 @@ class Master:
         board.send_commands(cmd, not self.ctrl_fault, t_sample)
         t_edge = t_ns + self.h_ns - 1
         self._deliver(t_edge, t_ns, count_late=False)
-        eu = elec.u
-        for i, d in enumerate(self.drives):
-            if d.check_timeout(t_edge) != self._timed_out[i]:
-                self._timed_out[i] = d.timed_out
-                kind = self._timeout_kinds[0 if d.timed_out else 1]
-                if kind is not None:
-                    self.can_events.append((t_edge, kind, {"drive": d.name}))
-            eu[self._ei_tau + i] = d.tau_setpoint
+        # the drives' command watchdogs at the step boundary, their torque setpoints in
+        for i in self._setpoints(self.drives, t_edge, self._timed_out, elec.u, self._ei_tau):
+            d = self.drives[i]  # its watchdog changed state
+            self._timed_out[i] = d.timed_out
+            kind = self._timeout_kinds[0 if d.timed_out else 1]
+            if kind is not None:
+                self.can_events.append((t_edge, kind, {"drive": d.name}))
         copy(self._to_elec)  # the joints' q, qd from the mechanics
         # 6. electrical
         elec.step(t, h)
@@ -1149,6 +1155,18 @@ class Master:
 
 
 _c_copy = getattr(wiring(), "copy", None)  # None: no C helpers, the loop below
+
+
+def _drive_setpoints(drives, t_ns: int, timed_out: list, eu: list, offset: int) -> list[int]:
+    """Each drive's command watchdog at t_ns and its torque setpoint into eu[offset + i];
+    the indices whose watchdog state differs from timed_out (Python twin of can_frames.c
+    drive_setpoints)."""
+    changed = []
+    for i, d in enumerate(drives):
+        if d.check_timeout(t_ns) != timed_out[i]:
+            changed.append(i)
+        eu[offset + i] = d.tau_setpoint
+    return changed
 
 
 def _copy(plan: tuple) -> None:

@@ -850,7 +850,7 @@ ATTR(decode); ATTR(frame_id); ATTR(is_extended); ATTR(_cmd); ATTR(_cmd_values); 
 ATTR(rx_errors); ATTR(tau_setpoint_received); ATTR(last_counter); ATTR(counter_errors);
 ATTR(commands_received); ATTR(_fb_slots); ATTR(q); ATTR(qd); ATTR(tau_meas);
 ATTR(winding_temp_degC); ATTR(status); ATTR(frames_received); ATTR(last_feedback_ns);
-ATTR(_cmd_slots); ATTR(_counter); ATTR(_sync_id); ATTR(_sync_ext);
+ATTR(_cmd_slots); ATTR(_counter); ATTR(_sync_id); ATTR(_sync_ext); ATTR(hold_on_timeout);
 static Attr *ATTRS[] = {
     &A__now_ns, &A__batch_msgs, &A__batch_key, &A__idle, &A__patterns, &A__batch, &A_now,
     &A_name, &A__free_ns, &A_frames_delivered, &A_bits_transmitted, &A__busy_done_ns,
@@ -862,7 +862,7 @@ static Attr *ATTRS[] = {
     &A_rx_errors, &A_tau_setpoint_received, &A_last_counter, &A_counter_errors,
     &A_commands_received, &A__fb_slots, &A_q, &A_qd, &A_tau_meas, &A_winding_temp_degC,
     &A_status, &A_frames_received, &A_last_feedback_ns, &A__cmd_slots, &A__counter,
-    &A__sync_id, &A__sync_ext};
+    &A__sync_id, &A__sync_ext, &A_hold_on_timeout};
 static Attr A_counted_misses_p = {"counted_misses", NULL, NULL, 0}; /* _Pattern's */
 
 static int intern_attrs(void)
@@ -1471,6 +1471,56 @@ static PyObject *feedback_step(PyObject *mod, PyObject *const *args, Py_ssize_t 
     Py_RETURN_NONE;
 }
 
+/* drive_setpoints(drives, t_ns, timed_out, eu, offset) -> list: the master's drive loop
+ * (cosim/master.py _drive_setpoints): per drive DriveNode.check_timeout(t_ns) (the index
+ * goes into the returned list when its result differs from timed_out[i]: the master
+ * reports the change) and eu[offset + i] = the DriveNode.tau_setpoint property. */
+static PyObject *drive_setpoints(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    (void)mod;
+    if (nargs != 5 || !PyList_CheckExact(args[2]) || !PyList_CheckExact(args[3])) {
+        PyErr_SetString(PyExc_TypeError,
+                        "drive_setpoints(drives, t_ns, timed_out: list, eu: list, offset)");
+        return NULL;
+    }
+    PyObject *drives = PySequence_Fast(args[0], "drive_setpoints: drives");
+    if (drives == NULL) return NULL;
+    PyObject *prev = args[2], *eu = args[3], *changed = PyList_New(0);
+    const long long t = PyLong_AsLongLong(args[1]);
+    const Py_ssize_t off = PyLong_AsSsize_t(args[4]), n = PySequence_Fast_GET_SIZE(drives);
+    if (changed == NULL || PyErr_Occurred()) goto fail;
+    if (PyList_GET_SIZE(prev) < n || off < 0 || off + n > PyList_GET_SIZE(eu)) {
+        PyErr_SetString(PyExc_IndexError, "drive_setpoints: timed_out / eu too short");
+        goto fail;
+    }
+    for (Py_ssize_t i = 0; i < n; i++) {
+        PyObject *d = PySequence_Fast_GET_ITEM(drives, i), *to_obj, *v;
+        if (drive_check_timeout(d, t) < 0 || (to_obj = aget(d, &A_timed_out)) == NULL) goto fail;
+        const int ne = PyObject_RichCompareBool(to_obj, PyList_GET_ITEM(prev, i), Py_NE);
+        const int to = ne < 0 ? -1 : PyObject_IsTrue(to_obj);
+        Py_DECREF(to_obj);
+        if (ne < 0 || to < 0) goto fail;
+        if (ne) {
+            PyObject *ix = PyLong_FromSsize_t(i);
+            const int r = ix == NULL ? -1 : PyList_Append(changed, ix);
+            Py_XDECREF(ix);
+            if (r < 0) goto fail;
+        }
+        const int en = atruth(d, &A_enabled), fa = atruth(d, &A_fault);
+        const int hold = atruth(d, &A_hold_on_timeout);
+        if (en < 0 || fa < 0 || hold < 0) goto fail;
+        if (en && !fa && (!to || hold)) v = aget(d, &A_tau_setpoint_received);
+        else v = PyFloat_FromDouble(0.0);
+        if (v == NULL || PyList_SetItem(eu, off + i, v) < 0) goto fail; /* steals v */
+    }
+    Py_DECREF(drives);
+    return changed;
+fail:
+    Py_DECREF(drives);
+    Py_XDECREF(changed);
+    return NULL;
+}
+
 /* route(single, dispatch, broadcast, frames, delivery_ns) -> (broadcast, unrouted):
  * cosim/can_nodes.py CanRouter.deliver's loop -- per frame in order: its one receiver
  * (``single``), else each of its receivers (``dispatch``), else counted as a broadcast id
@@ -1547,6 +1597,8 @@ static PyMethodDef methods[] = {
      "DriveNode.on_frame"},
     {"ctrl_feedback_in", (PyCFunction)(void (*)(void))ctrl_feedback_in, METH_FASTCALL,
      "ControllerNode.on_frame"},
+    {"drive_setpoints", (PyCFunction)(void (*)(void))drive_setpoints, METH_FASTCALL,
+     "the master's drive loop (see the source)"},
     {"feedback_step", (PyCFunction)(void (*)(void))feedback_step, METH_FASTCALL,
      "NativeLink.begin_step after the babble (see the source)"},
     {"ctrl_commands", (PyCFunction)(void (*)(void))ctrl_commands, METH_FASTCALL,

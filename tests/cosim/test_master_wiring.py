@@ -80,3 +80,43 @@ def test_a_nan_sensor_value_fails_the_step_naming_the_drive(tmp_path, monkeypatc
     )  # the step after the poisoned output: its feedback frames
     assert err.value.component == "DRIVE_L"
     assert read_run(tmp_path / "nan.mcap").last_json("/summary")["status"] == "failed"
+
+
+def test_drive_setpoints_in_c_equal_the_python_loop(tmp_path):
+    """The master's drive loop (watchdogs at the step boundary, setpoints into the
+    electrical inputs): can_frames.c drive_setpoints against master._drive_setpoints, on
+    drives that get commands, miss them (zero and hold policy), get disabled and faulted."""
+    import cosim.can_nodes as cn
+    from cosim.can_db import dbc_text
+
+    if cn._c_nodes is None:
+        pytest.skip("no C helpers")
+    path = tmp_path / "lipe.dbc"
+    path.write_text(dbc_text("lipe"))
+    db = cn.load_dbc(path)
+    rng = random.Random(6)
+
+    def run(use_c: bool) -> list:
+        drives = [cn.DriveNode(db, i + 1, i, 0.003, ("zero", "hold")[i]) for i in range(2)]
+        ctrl = cn.ControllerNode(db, 2)
+        timed_out, eu, out = [False, False], [0.0] * 6, []
+        fn = cn._c_nodes.drive_setpoints if use_c else master._drive_setpoints
+        rng.seed(6)
+        for d in drives:
+            d.arm(0)
+        for k in range(400):
+            t = k * 1_000_000
+            if rng.random() < 0.6:  # a command arrives
+                frames = ctrl.command_frames([5.0, -3.0], rng.random() < 0.9, t)
+                for d, f in zip(drives, frames, strict=True):
+                    d.on_frame(f, t)
+            drives[0].fault = rng.random() < 0.05
+            changed = fn(drives, t + 999_999, timed_out, eu, 2)
+            for i in changed:
+                timed_out[i] = drives[i].timed_out
+            out.append((changed, repr(eu), [d.timeouts for d in drives]))
+        return out
+
+    with_c = run(True)
+    assert with_c == run(False)
+    assert any(c for c, _, _ in with_c)  # the watchdogs did change state
