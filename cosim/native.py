@@ -1,15 +1,24 @@
 """Small C helpers of the simulator's hot paths, built on demand (cosim/native/*.c).
 
-``can_frames()`` returns the CPython extension ``_can_frames`` (cosim/native/can_frames.c:
-exact bit counts of classic and CAN FD frames, the twin of cosim/can_bus.py ``frame_bits`` /
-``fd_bits``, and the fast bus mode's ``send``) and ``joints()`` the extension ``_joints``
-(cosim/native/joints.c: the per-joint loops of the electrical step, the twin of
-electrical/system.py's written-out hot path), each compiled with the system C compiler against
-this interpreter's headers into ``cosim/native/build/`` the first time it is needed (and again
-when the source is newer), or ``None`` when that is not possible (no compiler or headers, a
-read-only install) or ``EXOCOSIM_NO_NATIVE`` is set: the callers then use the Python
-implementation, which gives the same numbers (tests/cosim/test_can_native.py,
-tests/electrical/test_joints_native.py).
+Each function below returns one CPython extension, compiled with the system C compiler
+against this interpreter's headers into ``cosim/native/build/`` the first time it is needed
+(and again when its source or ``slots.h`` is newer), or ``None`` when that is not possible (no
+compiler or headers, a read-only install) or ``EXOCOSIM_NO_NATIVE`` is set: the callers then
+run their Python code, which gives the same numbers bit for bit (the C code repeats it
+statement by statement; tests compare both).  The extensions:
+
+- ``can_frames``: exact bit counts of classic and CAN FD frames (cosim/can_bus.py twins), the
+  fast bus mode's send, schedules and cache-hit replay, the DBC codec, python-can messages,
+  the router, the DBC nodes' per-frame methods, NativeLink.begin_step, the master's drive loop;
+- ``joints``: the per-joint loops of the electrical step (electrical/system.py);
+- ``electrical_step``: the tail of ElectricalSystem.step; ``battery``: Battery.step / outputs;
+- ``fmu_step``: a controller FMU's step in one call (controller/fmu_adapter.py);
+- ``observers``: the per-step updates of the cycle metrics and the online checks;
+- ``wiring``: the master's element copies between port lists.
+
+``slots.h`` reads and writes the Python objects' attributes at their member-slot offsets
+(the hot classes declare ``__slots__``): generic attribute lookups from C cost as much as
+Python 3.11's own (docs/decisions.md, "C twins on slots").
 """
 
 from __future__ import annotations
