@@ -449,9 +449,10 @@ class Master:
                 ((my, mo["foot_fz"].start + i), (my, mo["foot_zmp"].start + 2 * i)) for i in (0, 1)
             ]
         # overground (no belt): the distance walked from the model's COM, if it has one
+        # (3D "com" x, sagittal "cog_x")
         position = None
-        if self._mi_belt is None and "com" in mo:
-            position = (my, mo["com"].start)
+        if self._mi_belt is None and ("com" in mo or "cog_x" in mo):
+            position = (my, mo["com" if "com" in mo else "cog_x"].start)
         return CycleMetrics(
             self.device.joints,
             phase=(cy, co["phase"].start),
