@@ -20,7 +20,9 @@ at full rate and full precision: the flat ``u``/``y`` vectors of the mechanics, 
 and controller components after every step (float64, compared as bit patterns, so -0.0 vs
 0.0 and NaN payloads count), and every CAN frame sent or delivered (id, time, data bytes).
 The trace hooks wrap the master's ``_step`` and each bus link's ``send`` and
-``router.deliver`` (cosim/master.py internals: adapt them here if the master changes).
+``router.deliver`` (cosim/master.py internals: adapt them here if the master changes); a
+wrapped router turns off the C path of a link's cache hits (can_links.py NativeLink.advance),
+so compare the MCAP files of plain ``exocosim run`` runs too for that path.
 """
 
 from __future__ import annotations

@@ -95,6 +95,7 @@ class NativeLink(BusLink):
         self.ctrl_node = ctrl_node
         self._drive_nodes = tuple((i, drive_nodes[i]) for i in self.drives)
         self._c_step: bool | None = None  # begin_step in C (set at the first step)
+        self._c_advance: bool | None = None  # advance's cache hits in C (the first advance)
         self.router = CanRouter(
             [ctrl_node, *(d for _, d in self._drive_nodes), *extra], broadcast=(ctrl_node.sync_id,)
         )
@@ -138,10 +139,27 @@ class NativeLink(BusLink):
         return sum(misses.get(c, 0) for c in self.cmd_ids)
 
     def advance(self, t_ns: int, count_late: bool) -> list:
-        bus = self.bus
+        bus, router = self.bus, self.router
+        if self._c_advance is None:  # decided at the first advance (instrumented: Python)
+            self._c_advance = (
+                bus._replay is not None
+                and can_nodes._route is not None
+                and can_nodes._c_nodes is not None
+                and bus.advance == bus._advance_fast
+                and "deliver" not in vars(router)
+            )
+        if self._c_advance:  # a cache hit and its routing in C (can_frames.c advance_route)
+            r = can_nodes._c_nodes.advance_route(
+                bus, t_ns, router._single, router._dispatch, router._broadcast
+            )
+            if r is not None:
+                frames, nb, nu = r
+                router.broadcast += nb
+                router.unrouted += nu
+                return frames
         frames = bus.advance(t_ns)
         if frames:
-            self.router.deliver(frames, bus.delivered_ns)
+            router.deliver(frames, bus.delivered_ns)
         return frames
 
 
@@ -249,13 +267,21 @@ class NativeBoard:
         self.links = links
         self._link_of_drive = [next(x for x in links if i in x.drives) for i in range(n)]
         self.feedback = [(node.q, node.qd, node.tau_meas, i) for i in range(n)]
+        self._c_sends: tuple | None = None  # the sends of send_commands in C (first step)
 
     def start(self, t_ns: int) -> None:
         for link in self.links:  # the drives power on with the board
             link.arm_drives(t_ns)
 
     def send_commands(self, cmd, enable: bool, t_ns: int) -> None:
-        commands = self.node.command_frames(cmd, enable, t_ns)
+        node = self.node
+        if self._c_sends is None:  # decided at the first step (instrumented node: Python)
+            plain = can_nodes._c_nodes is not None and "command_frames" not in vars(node)
+            self._c_sends = tuple(link.send for link in self._link_of_drive) if plain else ()
+        if self._c_sends and len(cmd) == node.n_drives:  # the statements below in C
+            can_nodes._c_nodes.commands_step(can.Message, node, cmd, enable, t_ns, self._c_sends)
+            return
+        commands = node.command_frames(cmd, enable, t_ns)
         for f, link in zip(commands, self._link_of_drive, strict=True):  # each on its bus
             link.send(f, t_ns)
 

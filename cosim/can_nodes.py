@@ -605,12 +605,9 @@ class ControllerNode:
         """One DriveCommand frame per drive (torque setpoints [N*m], common enable flag)."""
         if len(tau_cmd) != self.n_drives:
             raise ValueError(f"{self.name}: {len(tau_cmd)} torques for {self.n_drives} drives")
-        ts = t_ns / 1e9
         if _c_nodes is not None:  # the statements below in C (can_frames.c ctrl_commands)
-            try:
-                return _c_nodes.ctrl_commands(can.Message, self, tau_cmd, enable, t_ns)
-            except ValueError as err:  # the encode's (a NaN), as below
-                raise StepError(f"{self.name}: {err}", ts, self.name) from err
+            return _c_nodes.ctrl_commands(can.Message, self, tau_cmd, enable, t_ns)
+        ts = t_ns / 1e9
         out = []
         en = 1.0 if enable else 0.0
         counters = self._counter
@@ -623,9 +620,13 @@ class ControllerNode:
             try:
                 data = codec.encode(v)
             except ValueError as err:
-                raise StepError(f"{self.name}: {err}", ts, self.name) from err
+                self._encode_failed(err, t_ns)
             out.append(_frame(ts, codec.frame_id, codec.is_extended, data))
         return out
+
+    def _encode_failed(self, err: ValueError, t_ns: int) -> None:
+        """A command frame's encode refused a value (a NaN): the step fails."""
+        raise StepError(f"{self.name}: {err}", t_ns / 1e9, self.name) from err
 
 
 class CanRouter:

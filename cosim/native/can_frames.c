@@ -1320,8 +1320,28 @@ done:
     return r;
 }
 
+/* an encode's ValueError of a node's frame -> node._encode_failed(err, t_ns), which raises
+ * the node's StepError (the Python path's); other errors pass unchanged */
+static void encode_failed(PyObject *node, PyObject *t_ns)
+{
+    if (!PyErr_ExceptionMatches(PyExc_ValueError)) return;
+    PyObject *type, *value, *tb, *r;
+    PyErr_Fetch(&type, &value, &tb);
+    PyErr_NormalizeException(&type, &value, &tb);
+    if (tb != NULL) PyException_SetTraceback(value, tb);
+    r = PyObject_CallMethod(node, "_encode_failed", "OO", value, t_ns);
+    Py_XDECREF(type);
+    Py_XDECREF(value);
+    Py_XDECREF(tb);
+    if (r != NULL) { /* it raises; a return is a bug of its own */
+        Py_DECREF(r);
+        PyErr_SetString(PyExc_RuntimeError, "_encode_failed returned");
+    }
+}
+
 /* ctrl_commands(cls, node, tau_cmd, enable, t_ns) -> list: ControllerNode.command_frames
- * after its length check (the caller's) */
+ * after its length check (the caller's); an encode's error raises the node's StepError
+ * (through ControllerNode._encode_failed) */
 static PyObject *ctrl_commands(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)mod;
@@ -1371,7 +1391,10 @@ static PyObject *ctrl_commands(PyObject *mod, PyObject *const *args, Py_ssize_t 
         }
         Py_DECREF(pi);
         if (rc < 0) goto done;
-        if ((data = codec_call(codec, &A_encode, &v, 1)) == NULL) goto done;
+        if ((data = codec_call(codec, &A_encode, &v, 1)) == NULL) {
+            encode_failed(node, args[4]);
+            goto done;
+        }
         m = codec_message(args[0], ts, codec, data);
         Py_DECREF(data);
         if (m == NULL) goto done;
@@ -1447,19 +1470,7 @@ static PyObject *feedback_step(PyObject *mod, PyObject *const *args, Py_ssize_t 
         m = fa[5] ? drive_feedback(NULL, fa, 7) : NULL;
         for (int k = 2; k < 6; k++) Py_XDECREF(fa[k]);
         if (m == NULL) {
-            if (fa[5] != NULL && PyErr_ExceptionMatches(PyExc_ValueError)) {
-                PyObject *type, *value, *tb;
-                PyErr_Fetch(&type, &value, &tb);
-                PyErr_NormalizeException(&type, &value, &tb);
-                if (tb != NULL) PyException_SetTraceback(value, tb);
-                r = PyObject_CallMethod(d, "_encode_failed", "OO", value, t_ns);
-                Py_XDECREF(type);
-                Py_XDECREF(value);
-                Py_XDECREF(tb);
-                Py_XDECREF(r); /* it raises; a return is a bug of its own */
-                if (r != NULL)
-                    PyErr_SetString(PyExc_RuntimeError, "_encode_failed returned");
-            }
+            if (fa[5] != NULL) encode_failed(d, t_ns);
             return NULL;
         }
         sa[0] = m;
@@ -1580,6 +1591,65 @@ static PyObject *route(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
     return Py_BuildValue("(ll)", nb, nu);
 }
 
+/* advance_route(bus, t_ns, single, dispatch, broadcast) -> (frames, broadcast, unrouted) |
+ * None: cosim/can_links.py NativeLink.advance when the fast bus's advance is a cache hit --
+ * replay (above) and route (above) in one call; None, with nothing changed, when it is not
+ * a hit (the Python advance runs). */
+static PyObject *advance_route(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (nargs != 5) {
+        PyErr_SetString(PyExc_TypeError, "advance_route(bus, t_ns, single, dispatch, broadcast)");
+        return NULL;
+    }
+    PyObject *frames = replay(mod, args, 2), *ns, *counts;
+    if (frames == NULL || frames == Py_None) return frames;
+    if ((ns = aget(args[0], &A_delivered_ns)) == NULL) {
+        Py_DECREF(frames);
+        return NULL;
+    }
+    PyObject *ra[5] = {args[2], args[3], args[4], frames, ns};
+    counts = route(mod, ra, 5);
+    Py_DECREF(ns);
+    if (counts == NULL) {
+        Py_DECREF(frames);
+        return NULL;
+    }
+    PyObject *r = PyTuple_Pack(3, frames, PyTuple_GET_ITEM(counts, 0), PyTuple_GET_ITEM(counts, 1));
+    Py_DECREF(frames);
+    Py_DECREF(counts);
+    return r;
+}
+
+/* commands_step(cls, node, cmd, enable, t_ns, sends): cosim/can_links.py
+ * NativeBoard.send_commands after ControllerNode.command_frames' length check: the command
+ * frames (ctrl_commands above), each handed to its drive's bus send (``sends``, a tuple). */
+static PyObject *commands_step(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (nargs != 6 || !PyTuple_Check(args[5])) {
+        PyErr_SetString(PyExc_TypeError, "commands_step(cls, node, cmd, enable, t_ns, sends)");
+        return NULL;
+    }
+    PyObject *frames = ctrl_commands(mod, args, 5);
+    if (frames == NULL) return NULL;
+    const Py_ssize_t n = PyList_GET_SIZE(frames);
+    if (n != PyTuple_GET_SIZE(args[5])) {
+        Py_DECREF(frames);
+        PyErr_SetString(PyExc_ValueError, "commands_step: one send per command frame");
+        return NULL;
+    }
+    for (Py_ssize_t i = 0; i < n; i++) {
+        PyObject *a[2] = {PyList_GET_ITEM(frames, i), args[4]};
+        PyObject *r = PyObject_Vectorcall(PyTuple_GET_ITEM(args[5], i), a, 2, NULL);
+        if (r == NULL) {
+            Py_DECREF(frames);
+            return NULL;
+        }
+        Py_DECREF(r);
+    }
+    Py_DECREF(frames);
+    Py_RETURN_NONE;
+}
+
 static PyMethodDef methods[] = {
     {"schedule", (PyCFunction)(void (*)(void))schedule, METH_FASTCALL,
      "the exact schedule of a batch on an idle bus (see the source)"},
@@ -1597,6 +1667,10 @@ static PyMethodDef methods[] = {
      "DriveNode.on_frame"},
     {"ctrl_feedback_in", (PyCFunction)(void (*)(void))ctrl_feedback_in, METH_FASTCALL,
      "ControllerNode.on_frame"},
+    {"advance_route", (PyCFunction)(void (*)(void))advance_route, METH_FASTCALL,
+     "NativeLink.advance on a cache hit (see the source)"},
+    {"commands_step", (PyCFunction)(void (*)(void))commands_step, METH_FASTCALL,
+     "NativeBoard.send_commands after the length check (see the source)"},
     {"drive_setpoints", (PyCFunction)(void (*)(void))drive_setpoints, METH_FASTCALL,
      "the master's drive loop (see the source)"},
     {"feedback_step", (PyCFunction)(void (*)(void))feedback_step, METH_FASTCALL,
