@@ -35,6 +35,14 @@ hip angle; flexion of the stance hip moves the COG back (p < 0), so a COP behind
 modification follows it at most ``phi_rate_radps`` (both estimates: a 50 Hz step in the
 reference would kick the PD loop).
 
+COP monitor (outputs ``cop_fraction``, ``cop_error_m``, ``cop_outside``): evaluated at every
+ODOM update, also with ``odom_enable`` 0 (then the hip targets stay 0: the offline
+trajectories alone, the COP still measured).  ``cop_outside`` is 1.0 when the COP was outside
+the desired area at the last update, else 0 (0 while standing and in the start ramp; a
+support line shorter than 1 cm keeps the last value, as the other two), so its time mean is
+the fraction of time outside the area (scenario check ``controller.cop_outside``, reduce
+mean).
+
 The desired COG shift follows the COP error, dx_COG = k_j dx_COP (k1 = 0.85 in the single-leg
 stance phase SLSP, k2 = 0.45 in the double-leg stance phase DLSP); the hip angles that
 produce it on the eight-link sagittal model:
@@ -321,6 +329,7 @@ class Odom:
         "phi[0]",
         "phi[1]",
         "odom_saturated",
+        "cop_outside",
     )
 
     def __init__(self, params: OdomParams | None = None):
@@ -337,6 +346,7 @@ class Odom:
         self.phi_target = [0.0, 0.0]
         self.phi = [0.0, 0.0]
         self.saturated = 0.0
+        self.outside = 0.0
 
     def step(
         self,
@@ -367,17 +377,17 @@ class Odom:
                 qd_ref = [a * v + x / p.ramp_s for x, v in zip(g.q, g.qd, strict=True)]
             else:
                 q_ref, qd_ref = g.q, g.qd
-                if p.odom_enable == 1:
-                    k = math.floor(tw / p.odom_period_s)
-                    if k != self.update_index:
-                        self.update_index = k
-                        self._update(g, q, foot_x, crutch_x, cop_x)
+                k = math.floor(tw / p.odom_period_s)  # the COP monitor runs with ODOM off too
+                if k != self.update_index:
+                    self.update_index = k
+                    self._update(g, q, foot_x, crutch_x, cop_x)
             phase, support = g.phase, g.support
         else:
             q_ref, qd_ref = [0.0] * N_JOINTS, [0.0] * N_JOINTS
             phase, support = 0.0, DLSP
             self.phi_target = [0.0, 0.0]
             self.phi = [0.0, 0.0]
+            self.outside = 0.0
         step = p.phi_rate_radps * dt
         for j in range(2):
             d = self.phi_target[j] - self.phi[j]
@@ -406,12 +416,14 @@ class Odom:
             *self.phi_target,
             *self.phi,
             self.saturated,
+            self.outside,
         ]
 
     def _update(
         self, g: GaitSample, q: list[float], foot_x: list[float], crutch_x: float, cop_x: float
     ) -> None:
-        """One ODOM update (module docstring): COP fraction, required shift, hip targets."""
+        """One ODOM update (module docstring): COP fraction, required shift, outside flag and
+        (``odom_enable`` 1) the hip targets; with ODOM off the targets stay 0."""
         p = self.p
         slsp = g.support != DLSP
         x0 = foot_x[g.rear]
@@ -429,9 +441,10 @@ class Odom:
         dx = -e * length
         self.cop_fraction = f
         self.cop_error_m = dx
+        self.outside = 1.0 if e != 0.0 else 0.0
         target = [0.0, 0.0]
         sat = False
-        if e != 0.0:
+        if e != 0.0 and p.odom_enable == 1:
             if slsp:
                 hm = slsp_hip(dx, q[g.rear], p.p_kgm, p.q_kg, p.k1)
                 target[g.rear] = hm.phi_rad

@@ -147,6 +147,9 @@
     <ScalarVariable name="odom_saturated" valueReference="40" causality="output" variability="discrete" initial="calculated" description="1 if the last update clamped the asin argument or phi_max_rad">
       <Real/>
     </ScalarVariable>
+    <ScalarVariable name="cop_outside" valueReference="41" causality="output" variability="discrete" initial="calculated" description="1 if the COP was outside the desired area at the last update (also with odom_enable 0), else 0; 0 standing and in the ramp">
+      <Real/>
+    </ScalarVariable>
     <ScalarVariable name="step_period_s" valueReference="100" causality="parameter" variability="fixed" description="single-step period (REFERENCE.md, CUHK-EXO)">
       <Real unit="s" start="6.0" min="0.0"/>
     </ScalarVariable>
@@ -237,7 +240,7 @@
     <ScalarVariable name="first_swing" valueReference="2" causality="parameter" variability="fixed" description="0 = the left leg swings first, 1 = the right">
       <Integer start="0" min="0" max="1"/>
     </ScalarVariable>
-    <ScalarVariable name="odom_enable" valueReference="3" causality="parameter" variability="tunable" description="1 = online modification on, 0 = offline trajectories only">
+    <ScalarVariable name="odom_enable" valueReference="3" causality="parameter" variability="tunable" description="1 = online modification on, 0 = offline trajectories only (the COP monitor still runs)">
       <Integer start="1" min="0" max="1"/>
     </ScalarVariable>
   </ModelVariables>
@@ -264,6 +267,7 @@
       <Unknown index="36"/>
       <Unknown index="37"/>
       <Unknown index="38"/>
+      <Unknown index="39"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="18"/>
@@ -287,6 +291,7 @@
       <Unknown index="36"/>
       <Unknown index="37"/>
       <Unknown index="38"/>
+      <Unknown index="39"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -63,6 +63,7 @@
     <Float64 name="phi[0]" valueReference="38" causality="output" variability="continuous" initial="calculated" unit="rad" description="left hip modification applied (rate limited)"/>
     <Float64 name="phi[1]" valueReference="39" causality="output" variability="continuous" initial="calculated" unit="rad" description="right hip modification applied (rate limited)"/>
     <Float64 name="odom_saturated" valueReference="40" causality="output" variability="discrete" initial="calculated" description="1 if the last update clamped the asin argument or phi_max_rad"/>
+    <Float64 name="cop_outside" valueReference="41" causality="output" variability="discrete" initial="calculated" description="1 if the COP was outside the desired area at the last update (also with odom_enable 0), else 0; 0 standing and in the ramp"/>
     <Float64 name="step_period_s" valueReference="100" causality="parameter" variability="fixed" unit="s" start="6.0" min="0.0" description="single-step period (REFERENCE.md, CUHK-EXO)"/>
     <Float64 name="swing_start" valueReference="101" causality="parameter" variability="fixed" start="0.01" min="0.0" max="0.5" description="knee flexion stage starts, fraction of the gait cycle (REFERENCE.md, CUHK-EXO)"/>
     <Float64 name="knee_flex_end" valueReference="102" causality="parameter" variability="fixed" start="0.125" min="0.0" max="0.5" description="knee flexion stage ends: swing peak (REFERENCE.md, CUHK-EXO)"/>
@@ -93,7 +94,7 @@
     <Float64 name="tau_max_knee" valueReference="127" causality="parameter" variability="tunable" unit="N*m" start="100.0" min="0.0" description="knee torque command limit (estimate)"/>
     <Int32 name="n_joints" valueReference="200" causality="parameter" variability="fixed" start="4" min="4" max="4" description="powered joints (fixed: hips and knees)"/>
     <Int32 name="first_swing" valueReference="201" causality="parameter" variability="fixed" start="0" min="0" max="1" description="0 = the left leg swings first, 1 = the right"/>
-    <Int32 name="odom_enable" valueReference="202" causality="parameter" variability="tunable" start="1" min="0" max="1" description="1 = online modification on, 0 = offline trajectories only"/>
+    <Int32 name="odom_enable" valueReference="202" causality="parameter" variability="tunable" start="1" min="0" max="1" description="1 = online modification on, 0 = offline trajectories only (the COP monitor still runs)"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="20"/>
@@ -117,6 +118,7 @@
     <Output valueReference="38"/>
     <Output valueReference="39"/>
     <Output valueReference="40"/>
+    <Output valueReference="41"/>
     <InitialUnknown valueReference="20"/>
     <InitialUnknown valueReference="21"/>
     <InitialUnknown valueReference="22"/>
@@ -138,5 +140,6 @@
     <InitialUnknown valueReference="38"/>
     <InitialUnknown valueReference="39"/>
     <InitialUnknown valueReference="40"/>
+    <InitialUnknown valueReference="41"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -104,6 +104,7 @@ void odm_reset_state(OdmState *s)
     s->phi_target[0] = s->phi_target[1] = 0.0;
     s->phi[0] = s->phi[1] = 0.0;
     s->saturated = 0.0;
+    s->outside = 0.0;
 }
 
 /* ---------------------------------------------------------------- ODOM hip laws */
@@ -213,7 +214,8 @@ static void offline_reference(const OdmParams *p, double tw, GaitSample *g)
     }
 }
 
-/* One ODOM update (controller/odom.py Odom._update). */
+/* One ODOM update (controller/odom.py Odom._update): the COP monitor, and with odom_enable
+ * the hip targets. */
 static void odom_update(const OdmParams *p, OdmState *s, const GaitSample *g,
                         const OdmInputs *in)
 {
@@ -237,7 +239,8 @@ static void odom_update(const OdmParams *p, OdmState *s, const GaitSample *g,
     dx = -e * length;
     s->cop_fraction = f;
     s->cop_error_m = dx;
-    if (e != 0.0) {
+    s->outside = e != 0.0 ? 1.0 : 0.0;
+    if (e != 0.0 && p->odom_enable == 1) {
         if (slsp) {
             target[g->rear] = slsp_hip(dx, in->q[g->rear], p->p_kgm, p->q_kg, p->k1, &sat);
         } else {
@@ -292,7 +295,7 @@ void odm_evaluate(const OdmParams *p, OdmState *s, double t, const OdmInputs *in
                 q_ref[i] = g.q[i];
                 qd_ref[i] = g.qd[i];
             }
-            if (p->odom_enable == 1) {
+            {   /* the COP monitor runs with ODOM off too */
                 const double k = floor(tw / p->odom_period_s);
                 if (k != s->update_index) {
                     s->update_index = k;
@@ -308,6 +311,7 @@ void odm_evaluate(const OdmParams *p, OdmState *s, double t, const OdmInputs *in
         out->support = (double)ODM_DLSP;
         s->phi_target[0] = s->phi_target[1] = 0.0;
         s->phi[0] = s->phi[1] = 0.0;
+        s->outside = 0.0;
     }
     step = p->phi_rate_radps * dt;
     for (j = 0; j < ODM_N_LEGS; j++) {
@@ -337,4 +341,5 @@ void odm_evaluate(const OdmParams *p, OdmState *s, double t, const OdmInputs *in
         out->phi[j] = s->phi[j];
     }
     out->odom_saturated = s->saturated;
+    out->cop_outside = s->outside;
 }

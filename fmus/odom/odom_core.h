@@ -81,6 +81,7 @@ typedef struct {
     double phi_target[ODM_N_LEGS]; /* hip modification targets [rad] */
     double phi[ODM_N_LEGS];        /* applied (rate-limited) hip modifications [rad] */
     double odom_saturated;         /* 1 if the last update clamped asin or phi_max */
+    double cop_outside;            /* 1 if the COP was outside the area at the last update */
 } OdmOutputs;
 
 typedef struct {
@@ -93,6 +94,7 @@ typedef struct {
     double phi_target[ODM_N_LEGS];
     double phi[ODM_N_LEGS];
     double saturated;
+    double outside;         /* COP outside the desired area at the last update */
 } OdmState;
 
 void odm_default_params(OdmParams *p);

@@ -52,7 +52,7 @@ static const FmuVarDef FLOAT_VARS[] = {
     VAR(34, out.cop_fraction, K_OUTPUT), VAR(35, out.cop_error_m, K_OUTPUT),
     VAR(36, out.phi_target[0], K_OUTPUT), VAR(37, out.phi_target[1], K_OUTPUT),
     VAR(38, out.phi[0], K_OUTPUT), VAR(39, out.phi[1], K_OUTPUT),
-    VAR(40, out.odom_saturated, K_OUTPUT),
+    VAR(40, out.odom_saturated, K_OUTPUT), VAR(41, out.cop_outside, K_OUTPUT),
     /* parameters: the order of variables.py P (value references 100 + index) */
     VAR(100, p.step_period_s, K_PARAM_FIXED),
     VAR(101, p.swing_start, K_PARAM_FIXED),

@@ -74,6 +74,8 @@ for i, leg in enumerate(LEGS):
         desc=f"{leg} hip modification applied (rate limited)")  # fmt: skip
 var("odom_saturated", 40, "output", "discrete",
     desc="1 if the last update clamped the asin argument or phi_max_rad")  # fmt: skip
+var("cop_outside", 41, "output", "discrete",
+    desc="1 if the COP was outside the desired area at the last update (also with odom_enable 0), else 0; 0 standing and in the ramp")  # fmt: skip
 
 REF = "REFERENCE.md, CUHK-EXO"
 P = [
@@ -113,7 +115,7 @@ var("n_joints", 1, "parameter", "fixed", typ="Integer", start=4, lo=4, hi=4, vr3
 var("first_swing", 2, "parameter", "fixed", typ="Integer", start=0, lo=0, hi=1, vr3=201,
     desc="0 = the left leg swings first, 1 = the right")  # fmt: skip
 var("odom_enable", 3, "parameter", "tunable", typ="Integer", start=1, lo=0, hi=1, vr3=202,
-    desc="1 = online modification on, 0 = offline trajectories only")  # fmt: skip
+    desc="1 = online modification on, 0 = offline trajectories only (the COP monitor still runs)")  # fmt: skip
 
 UNITS = {
     "rad": 'rad="1"', "rad/s": 's="-1" rad="1"', "N*m": 'kg="1" m="2" s="-2"', "m": 'm="1"',

@@ -164,3 +164,20 @@ def test_stand_mode_holds_upright_and_clears_the_modification():
     )
     assert v["q_ref[0]"] == v["q_ref[1]"] == 0.0 and v["phi[1]"] == 0.0
     assert v["tau_cmd[0]"] == pytest.approx(-600.0 * 0.1)  # PD towards upright
+
+
+@pytest.mark.parametrize("odom_enable", [1, 0])
+def test_cop_outside_flags_the_last_update_with_odom_on_and_off(odom_enable):
+    # the COP monitor runs with ODOM off too: cop_outside 1 behind the area, 0 inside,
+    # 0 standing; with ODOM off the hips are not modified
+    o = Odom(OdomParams(ramp_s=0.0, odom_enable=odom_enable))
+    v = dict(zip(Odom.OUTPUTS, _walk_until(o, 1.2, cop_x=0.13), strict=True))
+    assert v["cop_fraction"] == pytest.approx(0.26) and v["cop_outside"] == 1.0
+    assert (v["phi_target[1]"] != 0.0) == bool(odom_enable)
+    o = Odom(OdomParams(ramp_s=0.0, odom_enable=odom_enable))
+    v = dict(zip(Odom.OUTPUTS, _walk_until(o, 1.2, cop_x=0.18), strict=True))
+    assert v["cop_outside"] == 0.0 and v["phi[1]"] == 0.0
+    v = dict(
+        zip(Odom.OUTPUTS, o.step(1.3, [0.0] * 4, [0.0] * 4, [0, 0], 0.5, -0.3, 0), strict=True)
+    )
+    assert v["cop_outside"] == 0.0

@@ -21,7 +21,7 @@ from controller.shipped import shipped_fmu
 
 H = 1e-3
 VR_IN = list(range(16))  # q[4], qd[4], tau_meas[4], foot_x[2], crutch_x, cop_x
-VR_OUT = list(range(20, 41))
+VR_OUT = list(range(20, 42))  # ..., odom_saturated, cop_outside
 VR_PARAM = {name: 100 + k for k, name in enumerate(OdomParams.names()[:-2])}
 VR2_INT = {"mode": 0, "n_joints": 1, "first_swing": 2, "odom_enable": 3}
 VR3_INT = {"mode": 16, "n_joints": 200, "first_swing": 201, "odom_enable": 202}
@@ -120,14 +120,18 @@ def _inputs(t: float, ref: list[float]) -> tuple[list[float], list[float], list[
 PARAMS = dict(step_period_s=3.0, ramp_s=1.0, phi_rate_radps=2.0, first_swing=1)
 
 
-def test_fmu_equals_python_reference_bit_for_bit(fmu, tmp_path):
-    # 15 s: stand 0-0.5 s, walk (ramp, 2.5 gait cycles of 6 s), stand 8.0-8.3 s, walk again
+@pytest.mark.parametrize("odom_enable", [1, 0])
+def test_fmu_equals_python_reference_bit_for_bit(fmu, tmp_path, odom_enable):
+    # 15 s: stand 0-0.5 s, walk (ramp, 2.5 gait cycles of 6 s), stand 8.0-8.3 s, walk again;
+    # with ODOM off the COP monitor (cop_fraction, cop_error_m, cop_outside) still runs
+    params = {**PARAMS, "odom_enable": odom_enable}
     s = Slave(fmu, tmp_path)
-    s.enter_init(PARAMS)
+    s.enter_init(params)
     s.s.exitInitializationMode()
-    ref = Odom(OdomParams(**PARAMS))
+    ref = Odom(OdomParams(**params))
     out = [0.0] * len(VR_OUT)
     seen_support, seen_sat, seen_phi = set(), 0, {DLSP: 0, 1: 0, 2: 0}
+    outside = {0.0: 0, 1.0: 0}
     for k in range(15_000):
         t = k * H
         mode = 0 if t < 0.5 or 8.0 <= t < 8.3 else 1
@@ -144,9 +148,19 @@ def test_fmu_equals_python_reference_bit_for_bit(fmu, tmp_path):
         seen_support.add(sup)
         seen_sat += got[20] == 1.0
         seen_phi[sup] += got[16] != 0.0 or got[17] != 0.0
+        outside[got[21]] += 1  # cop_outside: 0 or 1 only
+        if mode == 0:
+            assert got[21] == 0.0
+        else:  # outside: a required COP shift (cop_error_m keeps its value through a stand)
+            assert got[21] == 0.0 or got[15] != 0.0
     s.close()
-    # the sequence exercised every branch: both stances, DLSP, modifications, saturation
-    assert seen_support == {0, 1, 2} and min(seen_phi.values()) > 100 and seen_sat > 0
+    # the sequence exercised every branch: both stances, DLSP, modifications, saturation,
+    # the COP inside and outside its area
+    assert seen_support == {0, 1, 2} and min(outside.values()) > 1000
+    if odom_enable:
+        assert min(seen_phi.values()) > 100 and seen_sat > 0
+    else:
+        assert max(seen_phi.values()) == 0 and seen_sat == 0
 
 
 def test_fmi_simulate_fmu_runs_outside_exocosim(fmu):
