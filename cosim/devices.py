@@ -21,6 +21,10 @@ cuhk_exo   sagittal exoskeleton + paraplegic wearer on two      hips,    foot_x,
            patient's arms in the model (patient_arms.py)
 =========  ===================================================  =======  =================
 
+Push events (scenario ``action: push``) need a mechanics ``push`` input: ``autolee2`` (3D, on
+the waist COM) and ``cuhk_exo`` (sagittal, on the trunk COM: x and z only, a lateral y is a
+ConfigError naming the event); lipe and mhlrr take none (an error naming the event).
+
 CANopen (``can.profile: cia402``, cosim/cia402.py): every drive is a CiA 402 node read from
 ``eds_file``; ``canopen_od`` holds per-joint object values on top of it (what a DCF per drive
 would hold; raw CANopen units, torques per mille of 6076h, positions in encoder increments).
@@ -124,11 +128,20 @@ def _cuhk_exo(scenario, device: Device, step_s: float):
     ``swing_end``, ``first_swing``: the scenario's values, else odom's defaults) started when
     the controller's walk mode starts -- at 0 with ``controller.mode: 1``, else at the first
     ``set_mode`` event to 1 (None: the arms stand).  A later return to standing is not
-    followed (the patient keeps the metronome; documented limitation)."""
+    followed (the patient keeps the metronome; documented limitation).  Push events act on
+    the trunk COM in the sagittal plane: a lateral (y) component is rejected here, before
+    the run, naming the event."""
     from controller.odom import MODE_WALK, OdomParams
+    from cosim.errors import ConfigError
     from mechanics.cuhk_exo import CuhkExo, CuhkExoParams
     from mechanics.patient_arms import GaitClock
 
+    for i, e in enumerate(scenario.events):
+        if e.action == "push" and e.force_N[1] != 0.0:
+            raise ConfigError(
+                f"{scenario.source_path}: events[{i}]: push force_N y = {e.force_N[1]} N: the "
+                f"cuhk_exo model is sagittal (x forward, z up); give force_N: [x, 0, z]"
+            )
     d = scenario.body
     params = CuhkExoParams.from_yaml(
         device.mechanics_file,

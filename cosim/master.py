@@ -309,8 +309,8 @@ class Master:
                 self.ctrl.terminate()
                 raise ConfigError(
                     f"{scenario.source_path}: events[{i}]: device {scenario.device} takes no "
-                    f"push (its mechanics has no `push` input); remove the event or use a "
-                    f"free-standing device (autolee2)"
+                    f"push (its mechanics has no `push` input); remove the event or use a device "
+                    f"with one (autolee2, cuhk_exo)"
                 )
         eo = port_offsets(self.elec.output_ports)
         self._e_tau = eo["tau_joint"].start

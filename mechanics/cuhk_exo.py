@@ -26,6 +26,14 @@ the wearer's arm law (mechanics/patient_arms.py, yaml section ``patient_arms``) 
 ``crutch_angle`` / ``hand_offset`` itself at the start of every step (the co-simulation preset,
 cosim/devices.py ``cuhk_exo``); extra outputs ``arm_push`` and ``crutch_swings``.
 
+Push input ``push`` [x, y, z] (N, ground frame: x forward, y left, z up; default 0): an
+external force on the trunk at its COM (the HAT without the arms + the exoskeleton's back
+frame, property ``trunk_com_above_hip_m`` above the hip joints in the upright posture:
+0.27 m for the 66 kg, 1.70 m wearer), e.g. a push on the back; the scenario's push events
+(cosim/master.py) drive it.  The model is sagittal: a lateral y component is an error
+(StepError naming it; the device preset rejects such a push event before the run,
+cosim/devices.py).
+
 Diagnostic input ``trunk_torque`` (N m, counter-clockwise = the trunk pitches back; default
 0): an external torque on the trunk from nowhere -- not physical, for measuring what trunk
 pitch support a gait needs (bench/cuhk_exo_walk.py ``--ideal``; docs/decisions.md).
@@ -179,6 +187,7 @@ _INPUTS = (
     Port("crutch_angle", 2, "rad"),
     Port("hand_offset", 4, "m"),
     Port("trunk_torque", 1, "N*m"),  # diagnostic: external torque on the trunk (default 0)
+    Port("push", 3, "N"),  # external force on the trunk COM: x forward, y (must be 0), z up
 )
 _OUTPUTS = (
     Port("q", 6, "rad"),
@@ -207,7 +216,8 @@ class CuhkExo:
     [left, right] (rad, set point of the crutch relative to the trunk, forward positive;
     ``standing_crutch_angle_rad`` places the tips ``tip_ahead_m`` ahead of the ankles),
     ``hand_offset`` [x_l, y_l, x_r, y_r] (m, handle relative to the shoulder, ground frame),
-    ``trunk_torque`` (N m, diagnostic external torque on the trunk, module docstring).
+    ``trunk_torque`` (N m, diagnostic external torque on the trunk, module docstring),
+    ``push`` [x, y, z] (N, force on the trunk COM, ground frame; y must be 0: sagittal).
     Outputs: see the module docstring and ``output_ports``; forces in N (ground on the body,
     up positive), positions in m along the walking direction (x, ground frame).
     """
@@ -241,7 +251,7 @@ class CuhkExo:
         self._crutch_abs = math.atan2(tip - sx, sy)  # crutch angle from the vertical
         # set point of the arm: crutch relative to the trunk (trunk pitch -lam)
         self.standing_crutch_angle_rad = self._crutch_abs + lam
-        self.u = [0.0] * 4 + [self.standing_crutch_angle_rad] * 2 + [0.0] * 4 + [0.0]
+        self.u = [0.0] * 4 + [self.standing_crutch_angle_rad] * 2 + [0.0] * 4 + [0.0] + [0.0] * 3
         self.y = [0.0] * sum(p.size for p in _OUTPUTS)
         self._mbs = None
         self._solver = None
@@ -252,6 +262,11 @@ class CuhkExo:
     @property
     def total_mass_kg(self) -> float:
         return self.params.total_mass_kg
+
+    @property
+    def trunk_com_above_hip_m(self) -> float:
+        """Where ``push`` acts: the trunk COM above the hip joints, upright (after build)."""
+        return self._trunk_com
 
     def _leaned(self, x: float, y: float) -> tuple[float, float]:
         """A point of the upright body after the forward lean about the ankle (0, y_ankle)."""
@@ -330,6 +345,15 @@ class CuhkExo:
         self._trunk_load = mbs.AddLoad(LoadCoordinate(markerNumber=r_tr, load=0.0))
         self._trunk_set = 0.0
         self._trunk_com = c_tr
+        # input push: an external force on the trunk at its COM (the node's point), x and y
+        # (up) of the ground frame
+        m_tr_x = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=bodies[0][0], coordinate=0))
+        m_tr_y = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=bodies[0][0], coordinate=1))
+        self._push_loads = (
+            mbs.AddLoad(LoadCoordinate(markerNumber=m_tr_x, load=0.0)),
+            mbs.AddLoad(LoadCoordinate(markerNumber=m_tr_y, load=0.0)),
+        )
+        self._push_set = (0.0, 0.0)
         hip_local = (0.0, -c_tr)
         shoulder_local = (0.0, wb.hat.length_m - c_tr)
 
@@ -473,9 +497,19 @@ class CuhkExo:
         if self.arms is not None:
             self.arms.update(t)  # writes the crutch_angle and hand_offset inputs
         u = self.u
-        for i in range(11):
+        for i in range(14):
             if not math.isfinite(u[i]):
                 raise StepError(f"{self.name}: input {i} is {u[i]}", t, self.name)
+        if u[12] != 0.0:
+            raise StepError(
+                f"{self.name}: push y = {u[12]} N: the sagittal CUHK-EXO model takes no lateral "
+                f"force (push [x, 0, z]: x forward, z up)", t, self.name,
+            )  # fmt: skip
+        push = (u[11], u[13])
+        if push != self._push_set:
+            self._push_set = push
+            self._mbs.SetLoadParameter(self._push_loads[0], "load", push[0])
+            self._mbs.SetLoadParameter(self._push_loads[1], "load", push[1])
         self._apply_torques(u[:4])
         if u[10] != self._trunk_set:
             self._trunk_set = u[10]

@@ -90,3 +90,53 @@ def test_diagnostic_trunk_torque_pitches_the_trunk():
         m.step(k * H, H)
     after = dict(zip([p.name for p in m.output_ports], _split(m), strict=True))
     assert after["trunk_pitch"][0] > pitch0
+
+
+def _momentum_x(m) -> float:
+    v = m._mbs.systemData.GetODE2Coordinates_t()
+    return sum(mass * float(v[i]) for i, mass, _inertia in m._bodies)
+
+
+def _ground_fx(m) -> float:
+    points = [c for leg in m._legs for c in leg["contacts"]] + [c["tip"] for c in m._crutches]
+    return sum(c.force()[0] for c in points)
+
+
+def _hold(m, k0: int, k1: int, each=None) -> None:
+    for k in range(k0, k1):
+        y = m.y
+        m.u[:4] = [-KP * y[i] - KD * y[6 + i] for i in range(4)]
+        m.step(k * H, H)
+        if each is not None:
+            each()
+
+
+def test_push_on_the_trunk_changes_the_momentum_by_its_impulse():
+    # a 100 N forward push for 50 ms on the standing model: the system's forward momentum
+    # changes by F dt + the ground's horizontal impulse (Newton: only external forces count)
+    m = _stand(66.0, 1.70, seconds=0.2)
+    assert m.u[11:14] == [0.0, 0.0, 0.0]
+    p0, ground = _momentum_x(m), [0.0]
+    m.u[11] = 100.0
+    _hold(m, 200, 250, lambda: ground.__setitem__(0, ground[0] + _ground_fx(m) * H))
+    dp = _momentum_x(m) - p0
+    assert dp - ground[0] == pytest.approx(100.0 * 0.05, rel=0.03)
+    assert dp > 0.5 * 100.0 * 0.05  # the feet and tips hold back less than half of it
+
+
+def test_static_vertical_push_is_carried_by_the_supports():
+    # 300 N down on the trunk (a hand pressing on the shoulders): support = weight + 300 N
+    m = _stand(66.0, 1.70, seconds=0.2)
+    m.u[13] = -300.0
+    _hold(m, 200, 1200)
+    support = m.y[25]
+    assert support == pytest.approx(m.total_mass_kg * G_MPS2 + 300.0, rel=5e-3)
+
+
+def test_lateral_push_is_an_error():
+    from cosim.errors import StepError
+
+    m = _stand(66.0, 1.70, seconds=0.01)
+    m.u[12] = 40.0
+    with pytest.raises(StepError, match="push y = 40.0 N: the sagittal CUHK-EXO model takes no"):
+        m.step(0.01, H)
