@@ -46,3 +46,44 @@ def test_the_patient_starts_walking_with_the_controllers_walk_mode():
     assert clock.walk_start_s == pytest.approx(2.5) and clock.step_period_s == 5.0
     stand = sc.model_copy(update={"controller": ctrl})
     assert dev.build(stand, dev, 1e-3)._arm_clock.walk_start_s is None
+
+
+PUSH = PROJECT_ROOT / "scenarios" / "cuhk_exo_push_odom.yaml"
+
+
+def test_a_push_in_single_stance_shows_in_the_events_and_the_cop(tmp_path):
+    # the push scenario shortened to 8.5 s: its forward push (60 N, 0.4 s) moved to 7.0 s,
+    # 0.9 s into the second step's single stance; the push is in /events (start and end), the
+    # COP leaves its desired area (unpushed it stays inside in SLSP: docs/decisions.md,
+    # "CUHK-EXO pushes") and cop_outside records it
+    sc = load_scenario(PUSH)
+    fwd = sc.events[0].model_copy(update={"at_s": 7.0})
+    sc = sc.model_copy(update={"duration_s": 8.5, "events": (fwd,)})
+    out = tmp_path / "push.mcap"
+    result = run_scenario(sc, out, progress=False)
+    assert result.status == "completed", result.error
+    v = {x.name: x for x in result.verdicts}
+    assert v["did_not_fall"].ok and v["crutch_force_peak"].ok
+    run = read_run(out)
+    fired = [d for _, d in run.json["/events"] if d.get("kind") == "push"]  # start, end
+    assert [d["force_N"] for d in fired] == [[60.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
+    assert fired[1]["t_s"] == pytest.approx(fired[0]["t_s"] + 0.4)
+    k = run.topics["controller"]
+    t, outside, f = k.t_s, k.column("cop_outside"), k.column("cop_fraction")
+    assert set(outside) <= {0.0, 1.0} and outside[t < 3.0].max() == 0.0  # 0 in the ramp
+    before = (t >= 6.6) & (t < 7.0)  # SLSP before the push (after its start): inside
+    after = (t >= 7.0) & (t < 8.5)
+    assert outside[before].mean() < 0.1
+    assert outside[after].mean() > 0.3 and f[after].max() > 0.42  # pushed ahead of the area
+    assert abs(k.column("phi_0")[after]).max() > 0.05  # ODOM modifies the (left) stance hip
+
+
+def test_a_lateral_push_is_rejected_naming_the_event():
+    from cosim.errors import ConfigError
+
+    dev = DEVICES["cuhk_exo"]
+    sc = load_scenario(PUSH)
+    side = sc.events[0].model_copy(update={"force_N": (0.0, 40.0, 0.0)})
+    sc = sc.model_copy(update={"events": (sc.events[1], side)})
+    with pytest.raises(ConfigError, match=r"events\[1\]: push force_N y = 40.0 N: the cuhk_exo"):
+        dev.build(sc, dev, 1e-3)
