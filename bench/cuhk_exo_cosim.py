@@ -3,9 +3,9 @@ wearer, and the per-step numbers of bench/cuhk_exo_walk.py from its MCAP.
 
     PYTHONPATH=. .venv/bin/python bench/cuhk_exo_cosim.py [--wearer-kg 50] [--seconds 66]
 
-``--wearer-kg`` overrides the scenario's wearer (height kept) and, as the harness does, the
-odom controller's mass parameters p, r, q (controller/odom.py eight_link_mass_parameters);
-the scenario file is not changed.  Prints the check verdicts and one JSON line: steps (front
+``--wearer-kg`` overrides the scenario's wearer (height kept; the odom controller's mass
+parameters p, r, q follow it: cosim/devices.py cuhk_exo); the scenario file is not changed.
+Prints the check verdicts and one JSON line: steps (front
 - rear ankle at the end of each 6 s single step), front_x (the front ankle then),
 front_advance (per step), peak crutch force, peak |tau_joint| per joint, min COM height,
 fall time (COM below 0.6 m or |pitch| > 0.7 rad, as the harness), wall time.
@@ -20,7 +20,6 @@ from pathlib import Path
 
 import numpy as np
 
-from controller.odom import eight_link_mass_parameters
 from cosim.master import Master
 from cosim.results import read_run
 from cosim.scenario import PROJECT_ROOT, load_scenario
@@ -35,10 +34,6 @@ def run(wearer_kg: float | None, seconds: float | None, result: Path) -> dict:
         upd["duration_s"] = seconds
     if wearer_kg is not None and wearer_kg != sc.body.mass_kg:
         upd["wearer"] = sc.body.model_copy(update={"mass_kg": wearer_kg})
-        p, r, q = eight_link_mass_parameters(wearer_kg)
-        params = dict(sc.controller.parameters)
-        params.update(p_kgm=round(p, 3), r_kgm=round(r, 3), q_kg=round(q, 1))
-        upd["controller"] = sc.controller.model_copy(update={"parameters": params})
     sc = sc.model_copy(update=upd)
     wall = time.perf_counter()
     m = Master(sc, result_path=result)

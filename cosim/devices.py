@@ -60,6 +60,9 @@ class Device:
     sensor_ports: Mapping[str, str] = field(
         default_factory=lambda: {"foot_force": "foot_fn"}, compare=False
     )
+    # controller parameters the preset derives from the scenario (e.g. from the wearer),
+    # for the ones the FMU declares; the scenario's controller.parameters override them
+    controller_defaults: Callable | None = field(default=None, compare=False)
     eds_file: Path = PROJECT_ROOT / "cosim" / "eds" / "exo_drive.eds"
     canopen_od: tuple[Mapping[tuple[int, int], int | float], ...] = field(default=(), compare=False)
 
@@ -119,6 +122,18 @@ def _autolee2(scenario, device: Device, step_s: float, **model_args):
         initial_q=first.q_ref,
         **model_args,
     )
+
+
+def _cuhk_exo_odom_masses(scenario) -> dict[str, float]:
+    """odom's eight-link mass parameters p, r, q for the scenario's wearer (Winter's tables,
+    controller/odom.py eight_link_mass_parameters; height 1.65 m when not given): another
+    wearer needs no hand-set ODOM parameters."""
+    from controller.odom import eight_link_mass_parameters
+
+    d = scenario.body
+    height = d.height_m if d.height_m is not None else 1.65
+    p, r, q = eight_link_mass_parameters(d.mass_kg, height)
+    return {"p_kgm": p, "r_kgm": r, "q_kg": q}
 
 
 def _cuhk_exo(scenario, device: Device, step_s: float):
@@ -293,5 +308,6 @@ DEVICES: dict[str, Device] = {
             ("crutch_swings", None),
         ),
         build=_cuhk_exo,
+        controller_defaults=_cuhk_exo_odom_masses,
     ),
 }

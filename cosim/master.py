@@ -114,6 +114,9 @@ def controller_parameters(scenario: Scenario, mech, declared) -> dict[str, float
     for name in ("leg_length_m", "hip_offset_rad"):  # device geometry, where the model has it
         if hasattr(mech, name):
             derived[name] = getattr(mech, name)
+    device = DEVICES.get(scenario.device)
+    if device is not None and device.controller_defaults is not None:
+        derived.update(device.controller_defaults(scenario))  # e.g. from the wearer
     params: dict[str, float | int] = {k: v for k, v in derived.items() if k in declared}
     params.update(scenario.controller.parameters)
     return params

@@ -21,7 +21,7 @@ controller:
   fmu: odom
   mode: 1          # walk from t = 0 (the patient's gait clock starts with it)
   parameters:      # the FMU's defaults (6 s per step, PD 600/40 hip, 400/25 knee, 100 N*m,
-                   # mass parameters p, r, q of a 66 kg wearer) but:
+                   # p, r, q from the wearer: cosim/devices.py cuhk_exo) but:
     odom_enable: 1  # ODOM on (the default)
 gait: {ramp_s: 3.0}  # odom's start ramp (the reference blended in over 3 s)
 duration_s: 66.0

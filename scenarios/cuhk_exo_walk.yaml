@@ -5,7 +5,7 @@
 # of the mechanics (mechanics/patient_arms.py: the COM crutch law of bench/cuhk_exo_walk.py)
 # and follow the controller's metronome (same step period, walking from t = 0 as the
 # controller's mode 1).  Other wearers with the same file: bench/cuhk_exo_cosim.py --wearer-kg
-# (the odom mass parameters p, r, q follow the wearer as in the harness).  Results and what
+# or `wearer:` edited (the odom mass parameters p, r, q follow the wearer).  Results and what
 # is short (the step: ~0.12 m of progress per step, REFERENCE ~0.27 m): docs/decisions.md,
 # "CUHK-EXO preset".
 name: cuhk_exo_walk
@@ -19,7 +19,7 @@ controller:
   fmu: odom
   mode: 1          # walk from t = 0 (the patient's gait clock starts with it)
   parameters: {}   # the FMU's defaults: 6 s per step, PD 600/40 hip, 400/25 knee, 100 N*m;
-                   # mass parameters p, r, q of a 66 kg wearer (eight_link_mass_parameters)
+                   # mass parameters p, r, q: from the wearer (cosim/devices.py cuhk_exo)
 gait: {ramp_s: 3.0}  # odom's start ramp (the reference blended in over 3 s)
 duration_s: 66.0
 step_s: 0.001

@@ -87,3 +87,25 @@ def test_a_lateral_push_is_rejected_naming_the_event():
     sc = sc.model_copy(update={"events": (sc.events[1], side)})
     with pytest.raises(ConfigError, match=r"events\[1\]: push force_N y = 40.0 N: the cuhk_exo"):
         dev.build(sc, dev, 1e-3)
+
+
+def test_the_odom_mass_parameters_follow_the_wearer():
+    """cosim/devices.py cuhk_exo: p, r, q of the ODOM law from the scenario's wearer
+    (Winter's tables), unless the scenario sets them."""
+    from controller.odom import OdomParams, eight_link_mass_parameters
+    from cosim.master import controller_parameters
+
+    declared = set(OdomParams.names())
+    sc = load_scenario(WALK)
+    heavy = sc.model_copy(update={"wearer": sc.body.model_copy(update={"mass_kg": 100.0})})
+    got = controller_parameters(heavy, None, declared)
+    p, r, q = eight_link_mass_parameters(100.0, 1.70)
+    assert (got["p_kgm"], got["r_kgm"], got["q_kg"]) == (p, r, q)
+    assert q == pytest.approx(100.0 + 25.0)  # wearer + exoskeleton 24 kg + crutches 1 kg
+    ctrl = heavy.controller.model_copy(update={"parameters": {"p_kgm": -30.0}})
+    assert (
+        controller_parameters(heavy.model_copy(update={"controller": ctrl}), None, declared)[
+            "p_kgm"
+        ]
+        == -30.0
+    )
