@@ -312,6 +312,54 @@ class ElectricalSystem:
     undervoltage cut-out / recovery) as (t_s, kind, details) for the master to record.
     """
 
+    # slots: the C twins of the step (cosim/native/electrical_step.c) read and write them by
+    # offset; the instance dict takes anything else
+    __slots__ = (
+        "_act",
+        "_chopping",
+        "_e",
+        "_e_batt",
+        "_e_c",
+        "_e_out",
+        "_i",
+        "_i_b",
+        "_k_joint",
+        "_k_scalars",
+        "_k_vectors",
+        "_lim",
+        "_native",
+        "_off",
+        "_p",
+        "_p_out",
+        "_pcu",
+        "_pfr",
+        "_pm",
+        "_pmech",
+        "_t_gear",
+        "_tau",
+        "_upd",
+        "_v_bus",
+        "_win",
+        "_wm",
+        "_z_new",
+        "_zoh_h",
+        "battery",
+        "compliance",
+        "drives",
+        "events",
+        "gear_avg",
+        "gears",
+        "input_ports",
+        "motors",
+        "n",
+        "name",
+        "output_ports",
+        "params",
+        "u",
+        "y",
+        "__dict__",
+    )
+
     def __init__(
         self,
         params: ElectricalParams,
@@ -504,6 +552,8 @@ class ElectricalSystem:
     def step(self, t: float, h: float) -> None:
         if h != self._zoh_h:
             self._set_zoh(h)
+        if _c_step is not None and _c_step(self, t, h):
+            return  # the statements below in C (cosim/native/electrical_step.c step)
         bat = self.battery
         enabled = not bat.cutoff
         p_bus = self._actuators(enabled, t)
@@ -966,5 +1016,6 @@ class SourceWindow:
         return total / self.t
 
 
-# the tail of ElectricalSystem.step in C (None: the Python statements)
+# ElectricalSystem.step and its tail in C (None: the Python statements)
 _tail = getattr(electrical_step(), "tail", None)
+_c_step = getattr(electrical_step(), "step", None)

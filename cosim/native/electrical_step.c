@@ -21,11 +21,13 @@ ATTR(battery); ATTR(_chopping); ATTR(_p); ATTR(_e); ATTR(_e_c); ATTR(_e_batt); A
 ATTR(ambient_degC); ATTR(skin_temperature_fraction); ATTR(_native); ATTR(y); ATTR(_k_scalars);
 ATTR(_v_bus); ATTR(_i_b); ATTR(_win); ATTR(_ocv); ATTR(_v1); ATTR(_v2); ATTR(_r0); ATTR(_eta);
 ATTR(p); ATTR(cells_in_series); ATTR(step); ATTR(outputs); ATTR(update); ATTR(add);
+ATTR(u); ATTR(_cutoff); ATTR(actuators); ATTR(baseline_power_W); ATTR(max_V); ATTR(max_charge_current_A);
 static Attr *ATTRS[] = {&A_battery, &A__chopping, &A__p, &A__e, &A__e_c, &A__e_batt,
                         &A_params, &A_ambient_degC, &A_skin_temperature_fraction, &A__native,
                         &A_y, &A__k_scalars, &A__v_bus, &A__i_b, &A__win, &A__ocv, &A__v1,
                         &A__v2, &A__r0, &A__eta, &A_p, &A_cells_in_series, &A_step,
-                        &A_outputs, &A_update, &A_add};
+                        &A_outputs, &A_update, &A_add, &A_u, &A__cutoff, &A_actuators,
+                        &A_baseline_power_W, &A_max_V, &A_max_charge_current_A};
 
 /* the sink names of electrical/system.py SINKS used here, interned */
 enum { K_BASE, K_DRIVE, K_CHOP, K_CU, K_FR, K_GEAR, K_COMP, K_MECH, K_BATT, N_K };
@@ -202,9 +204,106 @@ done:
     return r;
 }
 
+/* step(sys, t, h) -> bool: ElectricalSystem.step after its step-length test, for the C
+ * joint loops: _actuators (the joints' C call and _sink_powers), the brake chopper's power
+ * (_chopper, Battery.max_charge_power_W) and the tail above.  False, with nothing changed
+ * that the Python statements would not write again the same way: they must run (the joints
+ * decline a non-finite input, or the tail declines). */
+static PyObject *step(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (nargs != 3) {
+        PyErr_SetString(PyExc_TypeError, "step(sys, t, h)");
+        return NULL;
+    }
+    PyObject *sys = args[0], *bat = NULL, *native = NULL, *u = NULL, *vb = NULL, *r = NULL;
+    PyObject *ps = NULL, *params = NULL, *bp = NULL, *res = NULL, *pb = NULL, *pc = NULL;
+    int ok = 1;
+    if ((bat = aget(sys, &A_battery)) == NULL || (native = aget(sys, &A__native)) == NULL)
+        goto done;
+    if (native == Py_None) {
+        res = Py_False;
+        goto done;
+    }
+    const int cut = atruth(bat, &A__cutoff);
+    if (cut < 0 || (u = aget(sys, &A_u)) == NULL || (vb = aget(sys, &A__v_bus)) == NULL) goto done;
+    PyObject *aa[3] = {u, cut ? Py_False : Py_True, vb}; /* enabled = not bat.cutoff */
+    if ((r = call(native, &A_actuators, aa, 3)) == NULL) goto done;
+    if (r == Py_None) { /* a non-finite input: the Python loop reports it */
+        res = Py_False;
+        goto done;
+    }
+    double q[6];
+    if (!PyTuple_Check(r) || PyTuple_GET_SIZE(r) != 6) {
+        PyErr_SetString(PyExc_TypeError, "step: the joints' actuators result");
+        goto done;
+    }
+    for (int k = 0; k < 6; k++)
+        if ((q[k] = PyFloat_AsDouble(PyTuple_GET_ITEM(r, k))) == -1.0 && PyErr_Occurred())
+            goto done;
+    /* _sink_powers(p_drive, p_gear, 0.0, p_cu, p_fr, p_mech) */
+    if ((ps = aget(sys, &A__p)) == NULL || (params = aget(sys, &A_params)) == NULL) goto done;
+    const double base = aget_d(params, &A_baseline_power_W, &ok);
+    if (!ok || !PyDict_CheckExact(ps)) {
+        if (ok) res = Py_False;
+        goto done;
+    }
+    if (dset(ps, K_BASE, base) < 0 || dset(ps, K_DRIVE, q[1]) < 0 || dset(ps, K_GEAR, q[2]) < 0 ||
+        dset(ps, K_COMP, 0.0) < 0 || dset(ps, K_CU, q[3]) < 0 || dset(ps, K_FR, q[4]) < 0 ||
+        dset(ps, K_MECH, q[5]) < 0)
+        goto done;
+    const double p_bus = q[0];
+    double p_chop = 0.0;
+    if (p_bus < 0.0) { /* _chopper: regeneration beyond the pack's charge limit */
+        const double ocv = aget_d(bat, &A__ocv, &ok), v1 = aget_d(bat, &A__v1, &ok);
+        const double v2 = aget_d(bat, &A__v2, &ok), r0 = aget_d(bat, &A__r0, &ok);
+        if (!ok || (bp = aget(bat, &A_p)) == NULL) goto done;
+        const double e = ocv - v1 - v2, vmax = aget_d(bp, &A_max_V, &ok);
+        double j = aget_d(bp, &A_max_charge_current_A, &ok), pmax;
+        if (!ok) goto done;
+        if (r0 > 0.0) {
+            const double jv = (vmax - e) / r0;
+            if (jv < j) j = jv; /* min(j, ...): the first when equal, as min() */
+        } else if (e >= vmax)
+            j = 0.0;
+        pmax = j <= 0.0 ? 0.0 : (e + r0 * j) * j;
+        const double x = -p_bus - pmax;
+        p_chop = x > 0.0 ? x : 0.0; /* max(0.0, x): 0.0 unless x is larger, as max() */
+    }
+    if ((pb = PyFloat_FromDouble(p_bus)) == NULL || (pc = PyFloat_FromDouble(p_chop)) == NULL)
+        goto done;
+    PyObject *ta[5] = {sys, pb, pc, args[1], args[2]};
+    res = tail(mod, ta, 5); /* a new reference */
+    Py_XDECREF(bat);
+    Py_XDECREF(native);
+    Py_XDECREF(u);
+    Py_XDECREF(vb);
+    Py_XDECREF(r);
+    Py_XDECREF(ps);
+    Py_XDECREF(params);
+    Py_XDECREF(bp);
+    Py_XDECREF(pb);
+    Py_XDECREF(pc);
+    return res;
+done:
+    Py_XINCREF(res);
+    Py_XDECREF(bat);
+    Py_XDECREF(native);
+    Py_XDECREF(u);
+    Py_XDECREF(vb);
+    Py_XDECREF(r);
+    Py_XDECREF(ps);
+    Py_XDECREF(params);
+    Py_XDECREF(bp);
+    Py_XDECREF(pb);
+    Py_XDECREF(pc);
+    return res;
+}
+
 static PyMethodDef methods[] = {
     {"tail", (PyCFunction)(void (*)(void))tail, METH_FASTCALL,
      "the tail of ElectricalSystem.step (see the source)"},
+    {"step", (PyCFunction)(void (*)(void))step, METH_FASTCALL,
+     "ElectricalSystem.step after its step-length test (see the source)"},
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_electrical_step", NULL, -1,

@@ -38,12 +38,13 @@ MHLRR = ElectricalParams.from_yaml(PARTS_DIR / "mhlrr_electrical.yaml")
 def joint_loops(request, monkeypatch):
     if request.param != "python" and native_joints() is None:
         pytest.skip("the C helper cannot be built here")
-    if request.param == "native" and system_module._tail is None:
+    if request.param == "native" and (system_module._tail is None or system_module._c_step is None):
         pytest.skip("the C helper cannot be built here")
     if request.param == "python":
         monkeypatch.setattr(system_module, "native_joints", lambda: None)
     if request.param != "native":
         monkeypatch.setattr(system_module, "_tail", None)
+        monkeypatch.setattr(system_module, "_c_step", None)
     return "python" if request.param == "python" else "native"
 
 
