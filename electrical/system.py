@@ -558,8 +558,6 @@ class ElectricalSystem:
         enabled = not bat.cutoff
         p_bus = self._actuators(enabled, t)
         p_chop = 0.0 if p_bus >= 0.0 else self._chopper(p_bus)
-        if _tail is not None and _tail(self, p_bus, p_chop, t, h):
-            return  # the statements below in C (cosim/native/electrical_step.c tail)
         i_b, sat = bat.bus_current(p_bus + p_chop)
         if sat and enabled:  # brown-out: latch the cutoff, drives off, recompute the step
             bat.trip()
@@ -1016,6 +1014,5 @@ class SourceWindow:
         return total / self.t
 
 
-# ElectricalSystem.step and its tail in C (None: the Python statements)
-_tail = getattr(electrical_step(), "tail", None)
+# ElectricalSystem.step in C (None: the Python statements)
 _c_step = getattr(electrical_step(), "step", None)

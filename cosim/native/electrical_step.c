@@ -1,15 +1,17 @@
 /*
- * _electrical_step: the tail of electrical/system.py ElectricalSystem.step in C, the same
- * statements on the same objects (their slots, see slots.h): from the pack current to the
- * outputs, for a step whose power the pack supplies and that starts no brake-chopper event.
- * Compiled without fused multiply-add: the doubles are the Python ones
- * (tests/electrical/test_system_hot_path.py runs every case both ways).
+ * _electrical_step: electrical/system.py ElectricalSystem.step in C, the same statements on
+ * the same objects (their slots, see slots.h), for the C joint loops and a step whose power
+ * the pack supplies and that starts no brake-chopper event.  Compiled without fused
+ * multiply-add: the doubles are the Python ones (tests/electrical/test_system_hot_path.py
+ * runs every case both ways).
  *
- *   tail(sys, p_bus, p_chop, t, h) -> bool
- *       True: done (the bookkeeping of the sinks, the battery step, the joints' slow states,
- *       the outputs).  False, with nothing changed: the Python statements must run (the
- *       pack cannot supply the power -- brown-out or error --, the chopper switches on, or an
- *       object is not what the hot path expects).
+ *   step(sys, t, h) -> bool   (after the step's step-length test)
+ *       True: done (actuators, sink powers, chopper power, then ``tail`` below: the pack
+ *       current, the bookkeeping of the sinks, the battery step, the joints' slow states,
+ *       the outputs).  False: the Python statements must run (the pack cannot supply the
+ *       power -- brown-out or error --, the chopper switches on, a non-finite input, or an
+ *       object is not what the hot path expects); what was written by then the Python
+ *       statements write again the same way.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -273,17 +275,7 @@ static PyObject *step(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
         goto done;
     PyObject *ta[5] = {sys, pb, pc, args[1], args[2]};
     res = tail(mod, ta, 5); /* a new reference */
-    Py_XDECREF(bat);
-    Py_XDECREF(native);
-    Py_XDECREF(u);
-    Py_XDECREF(vb);
-    Py_XDECREF(r);
-    Py_XDECREF(ps);
-    Py_XDECREF(params);
-    Py_XDECREF(bp);
-    Py_XDECREF(pb);
-    Py_XDECREF(pc);
-    return res;
+    Py_XDECREF(res);        /* borrowed from here on, as the other results below */
 done:
     Py_XINCREF(res);
     Py_XDECREF(bat);
@@ -300,8 +292,6 @@ done:
 }
 
 static PyMethodDef methods[] = {
-    {"tail", (PyCFunction)(void (*)(void))tail, METH_FASTCALL,
-     "the tail of ElectricalSystem.step (see the source)"},
     {"step", (PyCFunction)(void (*)(void))step, METH_FASTCALL,
      "ElectricalSystem.step after its step-length test (see the source)"},
     {NULL, NULL, 0, NULL}};

@@ -7,9 +7,9 @@ bit identical over runs that visit every branch: current and voltage limits, ove
 the i^2 t fold-back, regeneration and the brake chopper, backdriving, undervoltage cut-out
 and recovery, battery cutoff and brown-out, compliant gears, three different actuators,
 and a change of the step length (the cached ZOH factors).  Every test runs three times:
-with the C twins of the joint loops (cosim/native/joints.c, rigid gears) and of the step's
-tail (cosim/native/electrical_step.c), with the C joint loops and the Python tail, and all
-in Python.
+with the C twins of the joint loops (cosim/native/joints.c, rigid gears) and of the step
+(cosim/native/electrical_step.c), with the C joint loops and the Python step, and all in
+Python.
 """
 
 import dataclasses
@@ -38,12 +38,11 @@ MHLRR = ElectricalParams.from_yaml(PARTS_DIR / "mhlrr_electrical.yaml")
 def joint_loops(request, monkeypatch):
     if request.param != "python" and native_joints() is None:
         pytest.skip("the C helper cannot be built here")
-    if request.param == "native" and (system_module._tail is None or system_module._c_step is None):
+    if request.param == "native" and system_module._c_step is None:
         pytest.skip("the C helper cannot be built here")
     if request.param == "python":
         monkeypatch.setattr(system_module, "native_joints", lambda: None)
     if request.param != "native":
-        monkeypatch.setattr(system_module, "_tail", None)
         monkeypatch.setattr(system_module, "_c_step", None)
     return "python" if request.param == "python" else "native"
 
