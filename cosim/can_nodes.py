@@ -430,12 +430,9 @@ class DriveNode:
     ) -> can.Message:
         """Feedback frame sampled at t_ns (checks the command timeout first for the status)."""
         if _c_nodes is not None:  # the same statements in C (can_frames.c drive_feedback)
-            try:
-                return _c_nodes.drive_feedback(
-                    can.Message, self, q, qd, tau_meas, winding_temp_degC, t_ns
-                )
-            except ValueError as err:  # the encode's (a NaN), as below
-                self._encode_failed(err, t_ns)
+            return _c_nodes.drive_feedback(
+                can.Message, self, q, qd, tau_meas, winding_temp_degC, t_ns
+            )
         self.check_timeout(t_ns)
         v = self._fb_values
         ia, iv, it, iw, istat = self._fb_idx

@@ -1118,8 +1118,28 @@ static PyObject *seconds(PyObject *t_ns)
     return PyFloat_FromDouble(d / 1e9);
 }
 
+/* an encode's ValueError of a node's frame -> node._encode_failed(err, t_ns), which raises
+ * the node's StepError (the Python path's); other errors pass unchanged */
+static void encode_failed(PyObject *node, PyObject *t_ns)
+{
+    if (!PyErr_ExceptionMatches(PyExc_ValueError)) return;
+    PyObject *type, *value, *tb, *r;
+    PyErr_Fetch(&type, &value, &tb);
+    PyErr_NormalizeException(&type, &value, &tb);
+    if (tb != NULL) PyException_SetTraceback(value, tb);
+    r = PyObject_CallMethod(node, "_encode_failed", "OO", value, t_ns);
+    Py_XDECREF(type);
+    Py_XDECREF(value);
+    Py_XDECREF(tb);
+    if (r != NULL) { /* it raises; a return is a bug of its own */
+        Py_DECREF(r);
+        PyErr_SetString(PyExc_RuntimeError, "_encode_failed returned");
+    }
+}
+
 /* drive_feedback(cls, node, q, qd, tau_meas, winding_temp_degC, t_ns) -> Message:
- * DriveNode.feedback_frame (check_timeout, the status property, encode, _frame) */
+ * DriveNode.feedback_frame (check_timeout, the status property, encode, _frame); an
+ * encode's error raises the drive's StepError (through DriveNode._encode_failed) */
 static PyObject *drive_feedback(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)mod;
@@ -1147,7 +1167,10 @@ static PyObject *drive_feedback(PyObject *mod, PyObject *const *args, Py_ssize_t
         if (PyObject_SetItem(v, PyTuple_GET_ITEM(idx, k), k < 4 ? args[2 + k] : st) < 0)
             goto done;
     if ((fb = aget(node, &A__fb)) == NULL) goto done;
-    if ((data = codec_call(fb, &A_encode, &v, 1)) == NULL) goto done;
+    if ((data = codec_call(fb, &A_encode, &v, 1)) == NULL) {
+        encode_failed(node, args[6]);
+        goto done;
+    }
     if ((ts = seconds(args[6])) == NULL) goto done;
     r = codec_message(args[0], ts, fb, data);
 done:
@@ -1320,25 +1343,6 @@ done:
     return r;
 }
 
-/* an encode's ValueError of a node's frame -> node._encode_failed(err, t_ns), which raises
- * the node's StepError (the Python path's); other errors pass unchanged */
-static void encode_failed(PyObject *node, PyObject *t_ns)
-{
-    if (!PyErr_ExceptionMatches(PyExc_ValueError)) return;
-    PyObject *type, *value, *tb, *r;
-    PyErr_Fetch(&type, &value, &tb);
-    PyErr_NormalizeException(&type, &value, &tb);
-    if (tb != NULL) PyException_SetTraceback(value, tb);
-    r = PyObject_CallMethod(node, "_encode_failed", "OO", value, t_ns);
-    Py_XDECREF(type);
-    Py_XDECREF(value);
-    Py_XDECREF(tb);
-    if (r != NULL) { /* it raises; a return is a bug of its own */
-        Py_DECREF(r);
-        PyErr_SetString(PyExc_RuntimeError, "_encode_failed returned");
-    }
-}
-
 /* ctrl_commands(cls, node, tau_cmd, enable, t_ns) -> list: ControllerNode.command_frames
  * after its length check (the caller's); an encode's error raises the node's StepError
  * (through ControllerNode._encode_failed) */
@@ -1417,9 +1421,8 @@ done:
  * cosim/can_links.py NativeLink.begin_step after its babble: the main board's SYNC
  * (ControllerNode.sync_frame) and each drive's feedback frame (drive_feedback above) with
  * send(frame, t_ns); drive_nodes a tuple of (joint index, DriveNode), index the offsets
- * (q, qd in mech_y; tau, winding temperature in elec_y).  A drive's encode error (a NaN)
- * goes through its ``_encode_failed(err, t_ns)``, which raises the StepError of the Python
- * path. */
+ * (q, qd in mech_y; tau, winding temperature in elec_y); a drive's encode error (a NaN)
+ * raises its StepError, as in drive_feedback. */
 static PyObject *feedback_step(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)mod;
@@ -1469,10 +1472,7 @@ static PyObject *feedback_step(PyObject *mod, PyObject *const *args, Py_ssize_t 
         fa[5] = fa[4] ? PySequence_GetItem(elec_y, ix[3] + i) : NULL;
         m = fa[5] ? drive_feedback(NULL, fa, 7) : NULL;
         for (int k = 2; k < 6; k++) Py_XDECREF(fa[k]);
-        if (m == NULL) {
-            if (fa[5] != NULL) encode_failed(d, t_ns);
-            return NULL;
-        }
+        if (m == NULL) return NULL;
         sa[0] = m;
         r = PyObject_Vectorcall(send, sa, 2, NULL);
         Py_DECREF(m);
