@@ -105,6 +105,7 @@ from dataclasses import asdict, dataclass, replace
 
 from controller.odom import DLSP, MODE_WALK, Odom, OdomParams, eight_link_mass_parameters
 from mechanics.cuhk_exo import CuhkExo, CuhkExoParams
+from mechanics.patient_arms import body_geometry
 
 H = 1e-3
 
@@ -297,39 +298,9 @@ class Walker:
         self.done_plan = {}  # crutch-plan entry -> half-cycle index of its last swing
         self.pole_b = [0.0, 0.0]  # poling: lever arm of the axial push about the hip (m)
 
-    # -- geometry from the Exudyn state -------------------------------------------------
+    # -- geometry from the Exudyn state (mechanics/patient_arms.py, shared) ---------------
     def geometry(self):
-        m = self.m
-        sd = m._mbs.systemData
-        q = sd.GetODE2Coordinates().tolist()
-        v = sd.GetODE2Coordinates_t().tolist()
-        xt, yt, tht = m._pose(q, 0)
-        it = m._bodies[0][0]
-        lx, ly = self.sh_local
-        c, s = math.cos(tht), math.sin(tht)
-        sh = (xt + c * lx - s * ly, yt + s * lx + c * ly)
-        hy = -m._trunk_com
-        hip = (xt - s * hy, yt + c * hy)
-        out = {"pitch": tht, "pitch_rate": v[it + 2], "shoulder": sh, "hip": hip, "crutch": []}
-        for cj in m._crutches:
-            x, y, th = m._pose(q, cj["body"])
-            c, s = math.cos(th), math.sin(th)
-            top = (x - s * self.c_c, y + c * self.c_c)
-            ly = self.c_c - self.L
-            tip = (x - s * ly, y + c * ly)
-            out["crutch"].append({"angle": th, "top": top, "tip": tip})
-        mt = my = 0.0
-        for i, mass, _ in m._bodies:
-            my += mass * (m._ref[i + 1] + q[i + 1])
-            mt += mass
-        out["com_y"] = my / mt
-        mx = mvx = 0.0
-        for i, mass, _ in m._bodies:
-            mx += mass * (m._ref[i] + q[i])
-            mvx += mass * v[i]
-        out["com_x"] = mx / mt
-        out["com_vx"] = mvx / mt
-        return out
+        return body_geometry(self.m, self.sh_local, self.c_c, self.L)
 
     def com_law_force(self, g, j, in_dlsp, planted):
         """COM law (round 3) for a planted crutch ahead of the COM: the lever-rule share of

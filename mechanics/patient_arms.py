@@ -114,6 +114,44 @@ class GaitClock:
         return math.floor(tw / self.step_period_s), u, support
 
 
+def body_geometry(m, sh_local: tuple[float, float], c_c: float, length: float) -> dict:
+    """What the arm laws read from the CUHK-EXO model's Exudyn state (also
+    bench/cuhk_exo_walk.py's): trunk pitch and rate, shoulder and hip points, per crutch its
+    angle, top (its COM point) and tip, and the system COM (x, height, forward velocity).
+    ``sh_local``: the shoulder in the trunk frame; ``c_c``: from a crutch link's COM to its
+    top end; ``length``: the crutch length [m]."""
+    sd = m._mbs.systemData
+    q = sd.GetODE2Coordinates().tolist()
+    v = sd.GetODE2Coordinates_t().tolist()
+    xt, yt, tht = m._pose(q, 0)
+    it = m._bodies[0][0]
+    lx, ly = sh_local
+    c, s = math.cos(tht), math.sin(tht)
+    sh = (xt + c * lx - s * ly, yt + s * lx + c * ly)
+    hy = -m._trunk_com
+    hip = (xt - s * hy, yt + c * hy)
+    out = {"pitch": tht, "pitch_rate": v[it + 2], "shoulder": sh, "hip": hip, "crutch": []}
+    for cj in m._crutches:
+        x, y, th = m._pose(q, cj["body"])
+        c, s = math.cos(th), math.sin(th)
+        top = (x - s * c_c, y + c * c_c)
+        ly = c_c - length
+        tip = (x - s * ly, y + c * ly)
+        out["crutch"].append({"angle": th, "top": top, "tip": tip})
+    mt = my = 0.0
+    for i, mass, _ in m._bodies:
+        my += mass * (m._ref[i + 1] + q[i + 1])
+        mt += mass
+    out["com_y"] = my / mt
+    mx = mvx = 0.0
+    for i, mass, _ in m._bodies:
+        mx += mass * (m._ref[i] + q[i])
+        mvx += mass * v[i]
+    out["com_x"] = mx / mt
+    out["com_vx"] = mvx / mt
+    return out
+
+
 class PatientArms:
     """The arm law on a built, initialised :class:`mechanics.cuhk_exo.CuhkExo` (``model``):
     ``update(t)`` reads the model's state at t and writes its ``crutch_angle`` and
@@ -141,37 +179,8 @@ class PatientArms:
         self.support = DLSP
         self.swings = 0  # crutch swings started (a progress count)
 
-    # -- geometry from the Exudyn state (as bench/cuhk_exo_walk.py Walker.geometry) --------
     def geometry(self) -> dict:
-        m = self.m
-        sd = m._mbs.systemData
-        q = sd.GetODE2Coordinates().tolist()
-        v = sd.GetODE2Coordinates_t().tolist()
-        xt, yt, tht = m._pose(q, 0)
-        it = m._bodies[0][0]
-        lx, ly = self.sh_local
-        c, s = math.cos(tht), math.sin(tht)
-        sh = (xt + c * lx - s * ly, yt + s * lx + c * ly)
-        out = {"pitch": tht, "pitch_rate": v[it + 2], "shoulder": sh, "crutch": []}
-        for cj in m._crutches:
-            x, y, th = m._pose(q, cj["body"])
-            c, s = math.cos(th), math.sin(th)
-            top = (x - s * self.c_c, y + c * self.c_c)
-            ly = self.c_c - self.L
-            tip = (x - s * ly, y + c * ly)
-            out["crutch"].append({"angle": th, "top": top, "tip": tip})
-        mt = my = 0.0
-        for i, mass, _ in m._bodies:
-            my += mass * (m._ref[i + 1] + q[i + 1])
-            mt += mass
-        out["com_y"] = my / mt
-        mx = mvx = 0.0
-        for i, mass, _ in m._bodies:
-            mx += mass * (m._ref[i] + q[i])
-            mvx += mass * v[i]
-        out["com_x"] = mx / mt
-        out["com_vx"] = mvx / mt
-        return out
+        return body_geometry(self.m, self.sh_local, self.c_c, self.L)
 
     def com_law_force(self, g: dict, j: int, planted: list[int], walking: bool) -> float:
         """The axial push of planted crutch j (module docstring), before the clip."""
