@@ -960,6 +960,10 @@ class CanBus:
         """`advance` of the fast mode: replay a cached pattern, else the exact scheduler."""
         if self._replay is not None and (out := self._replay(self, t_ns)) is not None:
             return out  # a cache hit, replayed in C (the statements below from "self._now_ns")
+        return self._advance_fast_py(t_ns)
+
+    def _advance_fast_py(self, t_ns: int) -> list[can.Message]:
+        """`_advance_fast` in Python (after the C replay declined, or without it)."""
         now = self._now_ns
         if t_ns < now:
             raise ValueError(f"{self.name}: advance to {t_ns} ns is before {now} ns")

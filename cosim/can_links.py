@@ -157,7 +157,9 @@ class NativeLink(BusLink):
                 router.broadcast += nb
                 router.unrouted += nu
                 return frames
-        frames = bus.advance(t_ns)
+            frames = bus._advance_fast_py(t_ns)  # not a hit: the rest of bus.advance
+        else:
+            frames = bus.advance(t_ns)
         if frames:
             router.deliver(frames, bus.delivered_ns)
         return frames
