@@ -1014,7 +1014,8 @@ class Master:
         """The element copies of `_step` between the components' port lists (steps 3, 6, 7)
         as plans of (destination, index, source, index), built once the components are
         initialised (their port lists are fixed from then on); `_copy` runs a plan, in C
-        (cosim/native/wiring.c) when every list is a plain list."""
+        (cosim/native/wiring.c) when every list is a plain list.  Also picks the drive loop
+        of step 5 (`_setpoints`: in C for DBC drives)."""
         cu, my, eu, ey, mu = self.ctrl.u, self.mech.y, self.elec.u, self.elec.y, self.mech.u
         to_ctrl = []
         for i, (q, qd, tm, j) in enumerate(self._board.feedback):  # decoded per joint
