@@ -4,25 +4,37 @@
 
 (LIPE and AutoLEE-II scenarios: e.g. --scenario scenarios/autolee2_squat.yaml --seconds 4)
 
+Three runs alternate ``--repeats`` times (the machine's speed drifts by up to ~2x over
+minutes: the pairs show the spread); the best of each gives the ratios:
+
 1. full co-simulation (Exudyn + electrical + controller FMU + CAN + MCAP recording +
-   online checks) of the scenario for ``--seconds`` simulated seconds;
-2. the Exudyn model alone on the same gait: the same rig, the same belt ramp, hip torques
-   from the Python reference of the same PD controller (a few float operations per step,
-   no electrical model, no bus, no recording); AutoLEE-II: the 3D model as the device
-   builds it, ideal joint torques from the zmp_com Python reference (whose preview control
-   costs ~20 us per step: part of "alone");
-1 and 2 alternate ``--repeats`` times; the best wall time of each gives the ratio (the
-machine's speed drifts by up to ~1.8x over minutes: the pairs show the spread); the runs of
-1 time their mechanics' steps (one wrapper), which gives the cost of everything else per
-step without the instrumentation of 3;
-3. the co-simulation again with every component call timed, for µs per step per component
+   online checks) of the scenario for ``--seconds`` simulated seconds; its mechanics' steps
+   are timed (one wrapper), which gives the cost of everything else per step;
+2. "floor": the Exudyn model alone on the same gait at the least a driver can cost: the
+   same rig and belt ramp, hip torques from the same PD law on its reference precomputed
+   before the clock starts (per step: the PD terms and the torque limit, a few float
+   operations).  The floor's torques equal run 3's bit for bit (checked: same final state);
+   LIPE only;
+3. "with the Python controller": the same loop with the controller's Python reference
+   evaluated every step (PdTrajectory: its gait reference costs ~10-30 us per step, the
+   cost of a user's Exudyn script that computes the gait in Python); AutoLEE-II: the 3D
+   model with ideal joint torques from the zmp_com Python reference (its preview control
+   ~20 us per step), no floor.
+
+Each is timed twice: the whole run from the model's initialization on (co-simulation:
+``Master.run``, initialization, recorder start, metadata and closing included; alone:
+``initialize`` and the loop) and the stepping loop alone (co-simulation: from the first
+recorded sample to the last, i.e. the loop of ``Master.run``), the rate a long run
+approaches.  The co-simulation's construction (``Master(...)``) and the model's build are
+outside both, on both sides.
+
+4. the co-simulation again with every component call timed, for µs per step per component
    (the timers add ~0.2 µs per call; 'master' is the remainder: wiring, routing, checks).
 
-The ratio is also given from the main thread's CPU time of the same runs (less sensitive to
-the virtual machine's stolen time: see ``CPU``).
-
-Reported as ratios measured in this one run (DESIGN.md: speed targets are benchmarks, not
-timed unit tests).  Interleave nothing else on the machine while it runs.
+Every ratio is also given from the main thread's CPU time of the same runs (less sensitive
+to the virtual machine's stolen time: see ``CPU``).  Reported as ratios measured in this
+one run (DESIGN.md: speed targets are benchmarks, not timed unit tests).  Interleave nothing
+else on the machine while it runs.
 """
 
 from __future__ import annotations
@@ -31,114 +43,172 @@ import argparse
 import tempfile
 import time
 from collections import defaultdict
+from dataclasses import dataclass
 from pathlib import Path
 
-from controller.gait_reference import ramp
-from controller.pd_trajectory import PdTrajectory, PdTrajectoryParams
+from controller.gait_reference import hip_reference, ramp
+from controller.pd_trajectory import PdTrajectory, PdTrajectoryParams, hip_accel, limit_torque
 from cosim.devices import DEVICES
 from cosim.master import Master, controller_parameters
 from cosim.scenario import PROJECT_ROOT, load_scenario
 from mechanics.lipe_rig import LipeRigParams, LipeTreadmillRig
 
-# main-thread CPU seconds of each run, appended in call order by the run functions: on a
-# virtual machine whose host takes time away ("steal", up to 50 % here) wall times wander by
-# up to ~2x between runs; the simulating thread's CPU time wanders less (measured: pairs
-# 0.68-0.82 against 0.64-0.78 by wall time in one run).  Its ratio estimates the wall-clock
-# ratio of an uncontended machine (the recorder's child process runs on the other core).
-CPU: list[list[float]] = [[]]
+
+@dataclass(frozen=True)
+class Timing:
+    """Seconds of one run: wall and main-thread CPU time of the whole run and of its stepping
+    loop.  CPU: on a virtual machine whose host takes time away ("steal", up to 50 % here)
+    wall times wander by up to ~2x between runs; the simulating thread's CPU time wanders
+    less (measured: pairs 0.68-0.82 against 0.64-0.78 by wall time in one run); its ratio
+    estimates the wall-clock ratio of an uncontended machine (the recorder's child process
+    runs on the other core)."""
+
+    wall: float
+    cpu: float
+    loop_wall: float
+    loop_cpu: float
 
 
-def run_cosim(sc, out: Path, timers: dict | None = None) -> float:
-    """Wall time of a full co-simulation run; ``timers``: every component timed (the
-    instrumented run), else only the mechanics (``timers`` of one key, filled anyway when a
-    dict with the key "mechanics only" is passed: one wrapper, ~0.3 us per step)."""
+def run_cosim(sc, out: Path, mech: dict | None = None, phases: tuple | None = None) -> Timing:
+    """A full co-simulation run; ``mech``: a dict whose key "mechanics only" gets the time
+    of the mechanics' steps (one wrapper, ~0.3 us per step); ``phases``: (timers, calls),
+    every phase timed (the instrumented run).  The loop is timed from the first recorded
+    sample (just before the first step) to the last (after the last step: the durations
+    here are multiples of the recording interval)."""
     m = Master(sc, out)
-    if timers is not None and set(timers) == {"mechanics only"}:
-        m.mech.step = _timed(m.mech.step, "mechanics only", timers)
-    elif timers is not None:
-        _instrument(m, timers)
+    if mech is not None:
+        m.mech.step = _timed(m.mech.step, "mechanics only", mech)
+    if phases is not None:
+        _instrument(m, *phases)
+    marks: list[tuple[float, float]] = []
+    record = m._record
+
+    def marked(rec, t_ns):  # ~0.2 us per recorded sample (every 10th step at 100 Hz)
+        record(rec, t_ns)
+        marks.append((time.perf_counter(), time.thread_time()))
+
+    m._record = marked
     t0, c0 = time.perf_counter(), time.thread_time()
     res = m.run(progress=False)
     wall, cpu = time.perf_counter() - t0, time.thread_time() - c0
     assert res.status == "completed", res.error
-    CPU[-1].append(cpu)
-    return wall
+    (w0, cl0), (w1, cl1) = marks[0], marks[-1]
+    return Timing(wall, cpu, w1 - w0, cl1 - cl0)
 
 
-def run_autolee2_alone(sc) -> float:
+def run_autolee2_alone(sc) -> Timing:
     from controller.zmp_com import ZmpCom, ZmpComParams
 
     dev = DEVICES[sc.device]
     mech = dev.build(sc, dev, sc.step_s)
     params = controller_parameters(sc, mech, ZmpComParams.names())
     ctrl = ZmpCom(ZmpComParams(**params))
-    mech.initialize(0.0)
     h, y, u, mode = sc.step_s, mech.y, mech.u, sc.controller.mode
     t0, c0 = time.perf_counter(), time.thread_time()
+    mech.initialize(0.0)
+    t1, c1 = time.perf_counter(), time.thread_time()
     for k in range(sc.n_steps):
         t = k * h
         out = ctrl.step(t, y[:12], y[12:24], None, y[30], y[31], mode, y[24:26] + y[48:52])
         u[:12] = out.tau_cmd
         mech.step(t, h)
-    wall, cpu = time.perf_counter() - t0, time.thread_time() - c0
+    t2, c2 = time.perf_counter(), time.thread_time()
     mech.terminate()
-    CPU[-1].append(cpu)
-    return wall
+    return Timing(t2 - t0, c2 - c0, t2 - t1, c2 - c1)
 
 
-def run_exudyn_alone(sc) -> float:
-    if sc.device == "autolee2":
-        return run_autolee2_alone(sc)
+def run_exudyn_alone(sc, floor: bool) -> tuple[Timing, list[float]]:
+    """The LIPE rig alone on the scenario's gait (module docstring, runs 2 and 3); returns
+    the timing and the final outputs (the floor's must equal the Python controller's)."""
     mech_file = DEVICES[sc.device].mechanics_file
     rig = LipeTreadmillRig(
         LipeRigParams.from_yaml(mech_file, dummy_mass_kg=sc.body.mass_kg), step_size_s=sc.step_s
     )
     g = sc.gait
-    names = PdTrajectoryParams.names()
-    ctrl = PdTrajectory(PdTrajectoryParams(**controller_parameters(sc, rig, names)))
-    rig.initialize(0.0)
-    h = sc.step_s
+    p = PdTrajectoryParams(**controller_parameters(sc, rig, PdTrajectoryParams.names()))
+    h, n = sc.step_s, sc.n_steps
     y, u = rig.y, rig.u
+    if floor:  # PdTrajectory.step's time-only part (walking from t = 0), before the clock
+        gp = p.gait
+        ref = [(*hip_reference(k * h, gp), *hip_accel(k * h, gp)) for k in range(n)]
+        belt = [g.speed_mps * ramp(k * h, g.ramp_s) for k in range(n)]
+        kp, kd, ff, tmax, tbd = p.kp, p.kd, p.inertia_ff_kgm2, p.tau_max, p.tau_max_backdrive
+    else:
+        ctrl = PdTrajectory(p)
     t0, c0 = time.perf_counter(), time.thread_time()
-    for k in range(sc.n_steps):
-        t = k * h
-        tau, _, _, _ = ctrl.step(t, [y[0], y[1]], [y[6], y[7]], [0.0, 0.0], 1)
-        u[0], u[1] = tau[0], tau[1]
-        u[2] = g.speed_mps * ramp(t, g.ramp_s)
-        rig.step(t, h)
-    wall, cpu = time.perf_counter() - t0, time.thread_time() - c0
+    rig.initialize(0.0)
+    t1, c1 = time.perf_counter(), time.thread_time()
+    if floor:
+        for k in range(n):
+            ql, qr, qdl, qdr, al, ar = ref[k]
+            q0, q1, w0, w1 = y[0], y[1], y[6], y[7]
+            u[0] = limit_torque(kp * (ql - q0) + kd * (qdl - w0) + ff * al, w0, tmax, tbd)
+            u[1] = limit_torque(kp * (qr - q1) + kd * (qdr - w1) + ff * ar, w1, tmax, tbd)
+            u[2] = belt[k]
+            rig.step(k * h, h)
+    else:
+        for k in range(n):
+            t = k * h
+            tau, _, _, _ = ctrl.step(t, [y[0], y[1]], [y[6], y[7]], [0.0, 0.0], 1)
+            u[0], u[1] = tau[0], tau[1]
+            u[2] = g.speed_mps * ramp(t, g.ramp_s)
+            rig.step(t, h)
+    t2, c2 = time.perf_counter(), time.thread_time()
+    final = list(rig.y)
     rig.terminate()
-    CPU[-1].append(cpu)
-    return wall
+    return Timing(t2 - t0, c2 - c0, t2 - t1, c2 - c1), final
 
 
-def _timed(fn, key, timers):
+def _timed(fn, key, timers, calls=None):
     pc = time.perf_counter_ns
 
-    def wrapper(*a, **kw):
+    def wrapper(*a):
         t0 = pc()
-        r = fn(*a, **kw)
+        r = fn(*a)
         timers[key] += pc() - t0
+        if calls is not None:
+            calls[key] += 1
         return r
 
     return wrapper
 
 
-def _instrument(m: Master, timers: dict) -> None:
-    m.mech.step = _timed(m.mech.step, "mechanics (Exudyn)", timers)
-    m.elec.step = _timed(m.elec.step, "electrical", timers)
-    m.ctrl.step = _timed(m.ctrl.step, "controller FMU", timers)
-    # the native protocol's per-bus links (cosim/master.py): their send (fault injection
-    # included), the bus, the router; encoding in the nodes
+def _instrument(m: Master, timers: dict, calls: dict) -> None:
+    """Time the phases of the master's step at the master's own calls (instance attributes
+    of the master, its links and board), so every C path stays the one a plain run takes
+    (wrapping a node, bus or router method would switch them to Python)."""
+    m.mech.step = _timed(m.mech.step, "mechanics (Exudyn)", timers, calls)
+    m.elec.step = _timed(m.elec.step, "electrical", timers, calls)
+    m.ctrl.step = _timed(m.ctrl.step, "controller FMU", timers, calls)
     for link in m.links:
-        link.send = _timed(link.send, "CAN bus", timers)
-        link.bus.advance = _timed(link.bus.advance, "CAN bus", timers)
-        link.router.deliver = _timed(link.router.deliver, "CAN decode + routing", timers)
-    m.ctrl_node.sync_frame = _timed(m.ctrl_node.sync_frame, "CAN encode", timers)
-    m.ctrl_node.command_frames = _timed(m.ctrl_node.command_frames, "CAN encode", timers)
-    for d in m.drives:
-        d.feedback_frame = _timed(d.feedback_frame, "CAN encode", timers)
-    m._record = _timed(m._record, "recording (MCAP)", timers)
+        link.begin_step = _timed(link.begin_step, "CAN: SYNC + feedback out", timers, calls)
+        link.advance = _timed(link.advance, "CAN: bus + decode/route", timers, calls)
+    m._board.send_commands = _timed(m._board.send_commands, "CAN: commands out", timers, calls)
+    wire = m._wire_plans
+
+    def wired():  # the copies and the drive loop are chosen at the run's start
+        wire()
+        m._setpoints = _timed(m._setpoints, "drive watchdogs, setpoints", timers, calls)
+        m._copy = _timed(m._copy, "port copies", timers, calls)
+
+    m._wire_plans = wired
+    m._record = _timed(m._record, "recording (MCAP)", timers, calls)
+
+
+def _wrapper_ns() -> float:
+    """The cost of one `_timed` wrapper around a C call, ns (subtracted per call)."""
+    t, c = defaultdict(int), defaultdict(int)
+    f = _timed(abs, "x", t, c)
+    best = float("inf")
+    for _ in range(5):
+        t0 = time.perf_counter_ns()
+        for _ in range(20000):
+            f(1.0)
+        best = min(best, (time.perf_counter_ns() - t0) / 20000)
+    t1 = time.perf_counter_ns()
+    for _ in range(20000):
+        abs(1.0)
+    return best - (time.perf_counter_ns() - t1) / 20000
 
 
 def main() -> None:
@@ -148,58 +218,68 @@ def main() -> None:
     )
     ap.add_argument("--seconds", type=float, default=20.0)
     ap.add_argument(
-        "--repeats", type=int, default=3, help="alternating co-sim / alone pairs (default 3)"
+        "--repeats", type=int, default=3, help="alternating co-sim / alone runs (default 3)"
     )
     args = ap.parse_args()
     sc = load_scenario(args.scenario).model_copy(update={"duration_s": args.seconds})
-    walls_full: list[float] = []
-    walls_mech: list[float] = []
+    lipe = sc.device != "autolee2"
+    runs: dict[str, list[Timing]] = defaultdict(list)
+    rest: list[float] = []  # co-sim loop wall minus its mechanics' (the rest of the chain)
     with tempfile.TemporaryDirectory() as tmp:
-        # alternated, so a change of the machine's speed during the run hits both sides
-        rest: list[float] = []  # co-sim wall minus its mechanics' (the rest of the chain)
+        # alternated, so a change of the machine's speed during the run hits all sides
         for _ in range(max(1, args.repeats)):
             mech = {"mechanics only": 0}
-            walls_full.append(run_cosim(sc, Path(tmp) / "full.mcap", mech))
-            rest.append(walls_full[-1] - mech["mechanics only"] / 1e9)
-            walls_mech.append(run_exudyn_alone(sc))
+            runs["co-simulation"].append(run_cosim(sc, Path(tmp) / "full.mcap", mech))
+            rest.append(runs["co-simulation"][-1].loop_wall - mech["mechanics only"] / 1e9)
+            if lipe:
+                tm, y_floor = run_exudyn_alone(sc, floor=True)
+                runs["floor"].append(tm)
+                tm, y_ref = run_exudyn_alone(sc, floor=False)
+                runs["with Python controller"].append(tm)
+                assert y_floor == y_ref, "the floor's torques differ from the controller's"
+            else:
+                runs["with Python controller"].append(run_autolee2_alone(sc))
         timers: dict[str, int] = defaultdict(int)
-        wall_timed = run_cosim(sc, Path(tmp) / "timed.mcap", timers)
-    T = sc.duration_s
-    n = sc.n_steps
-    wall_full, wall_mech = min(walls_full), min(walls_mech)
+        calls: dict[str, int] = defaultdict(int)
+        timed = run_cosim(sc, Path(tmp) / "timed.mcap", phases=(timers, calls))
+        over = _wrapper_ns()
+    T, n = sc.duration_s, sc.n_steps
     print(f"scenario {sc.name}, {T:g} s simulated, {n} steps of {sc.step_s * 1e3:g} ms")
-    print(f"best of {len(walls_full)} alternating runs each:")
+    print(f"best of {args.repeats} alternating runs each, us per step (RTF):")
+    print(f"  {'':38s} {'whole run':>18s} {'loop':>18s} {'loop, CPU':>10s}")
+    best = {k: Timing(*(min(getattr(r, f) for r in v) for f in Timing.__dataclass_fields__))
+            for k, v in runs.items()}  # fmt: skip
+    for k, b in best.items():
+        label = "Exudyn alone, " + k if k != "co-simulation" else "full co-simulation"
+        print(
+            f"  {label:38s} {b.wall / n * 1e6:8.1f} ({T / b.wall:6.3f}) "
+            f"{b.loop_wall / n * 1e6:8.1f} ({T / b.loop_wall:6.3f}) {b.loop_cpu / n * 1e6:10.1f}"
+        )
+    co = runs["co-simulation"]
+    for k in best:
+        if k == "co-simulation":
+            continue
+        b, bc = best[k], best["co-simulation"]
+        pairs = sorted(a.loop_wall / c.loop_wall for c, a in zip(co, runs[k], strict=True))
+        print(
+            f"ratio RTF(co-sim) / RTF(alone, {k}): whole run {b.wall / bc.wall:.3f}, loop "
+            f"{b.loop_wall / bc.loop_wall:.3f} (pairs {' '.join(f'{r:.3f}' for r in pairs)}); "
+            f"by CPU time: whole run {b.cpu / bc.cpu:.3f}, loop {b.loop_cpu / bc.loop_cpu:.3f}"
+        )
     print(
-        f"full co-simulation : wall {wall_full:8.2f} s  RTF {T / wall_full:7.3f}  "
-        f"{wall_full / n * 1e6:7.1f} us/step"
-    )
-    print(
-        f"Exudyn model alone : wall {wall_mech:8.2f} s  RTF {T / wall_mech:7.3f}  "
-        f"{wall_mech / n * 1e6:7.1f} us/step"
-    )
-    cpu = CPU[-1][: 2 * len(walls_full)]  # co-sim, alone, co-sim, alone, ...
-    cpu_full, cpu_mech = cpu[0::2], cpu[1::2]
-    pairs = sorted(m / f for f, m in zip(walls_full, walls_mech, strict=True))
-    print(
-        f"ratio RTF(co-sim) / RTF(Exudyn alone) = {wall_mech / wall_full:.3f} (best / best); "
-        f"per pair {' '.join(f'{r:.3f}' for r in pairs)}"
-    )
-    cpairs = sorted(m / f for f, m in zip(cpu_full, cpu_mech, strict=True))
-    print(
-        f"main-thread CPU time: co-sim {min(cpu_full) / n * 1e6:.1f} us/step, alone "
-        f"{min(cpu_mech) / n * 1e6:.1f} us/step, ratio {min(cpu_mech) / min(cpu_full):.3f} "
-        f"(best / best); per pair {' '.join(f'{r:.3f}' for r in cpairs)}"
-    )
-    print(
-        f"co-simulation minus its mechanics (the rest of the chain, uninstrumented): best "
+        f"co-simulation loop minus its mechanics (the rest of the chain, uninstrumented): best "
         f"{min(rest) / n * 1e6:.1f} us/step; per run {' '.join(f'{r / n * 1e6:.1f}' for r in rest)}"
     )
-    print(f"per component (instrumented run, wall {wall_timed:.2f} s):")
-    total = wall_timed * 1e9
-    for key, ns in sorted(timers.items(), key=lambda kv: -kv[1]):
-        print(f"  {key:24s} {ns / n / 1e3:8.2f} us/step  {100 * ns / total:5.1f} %")
-    rest = total - sum(timers.values())
-    print(f"  {'master + checks':24s} {rest / n / 1e3:8.2f} us/step  {100 * rest / total:5.1f} %")
+    total = timed.loop_wall * 1e9
+    wrappers = over * sum(calls.values())
+    print(
+        f"per phase (instrumented loop: {total / n / 1e3:.1f} us/step, each phase with its "
+        f"timer reads; the wrappers themselves ~{over:.0f} ns per call):"
+    )
+    rest = total - sum(timers.values()) - wrappers
+    rows = sorted(timers.items(), key=lambda kv: -kv[1])
+    for key, ns in [*rows, ("the wrappers", wrappers), ("master loop, checks, cycles", rest)]:
+        print(f"  {key:28s} {ns / n / 1e3:8.2f} us/step  {100 * ns / total:5.1f} %")
 
 
 if __name__ == "__main__":

@@ -43,6 +43,7 @@ the error is re-raised as ``StepError``.  Ctrl-C / SIGTERM do the same with stat
 from __future__ import annotations
 
 import bisect
+import functools
 import importlib.metadata
 import json
 import math
@@ -193,6 +194,12 @@ def check_parameter_events(scenario: Scenario, spec: ControllerSpec | None) -> N
 
 
 def _versions() -> dict[str, str]:
+    """The versions the run's metadata names (a copy: the caller may add to it)."""
+    return dict(_installed_versions())
+
+
+@functools.cache  # ~30 ms (importlib.metadata parses each METADATA file): once per process
+def _installed_versions() -> dict[str, str]:
     out = {"python": sys.version.split()[0], "platform": platform.platform()}
     for dist in (
         "exocosim",

@@ -1,0 +1,42 @@
+"""bench/rtf_cosim_vs_exudyn.py's baselines (the bench itself is not run in CI): the floor
+loop (the PD law on its precomputed reference) drives the rig exactly as the controller's
+Python reference does, so the two "alone" runs are the same gait; the co-simulation's loop
+timing brackets its steps."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+
+from cosim.scenario import PROJECT_ROOT, load_scenario
+
+_spec = importlib.util.spec_from_file_location(
+    "rtf_bench", PROJECT_ROOT / "bench" / "rtf_cosim_vs_exudyn.py"
+)
+rtf = importlib.util.module_from_spec(_spec)
+sys.modules[_spec.name] = rtf  # dataclasses look their module up there
+_spec.loader.exec_module(rtf)
+
+
+def _scenario(seconds: float):
+    sc = load_scenario(PROJECT_ROOT / "scenarios" / "lipe_treadmill_quick.yaml")
+    return sc.model_copy(update={"duration_s": seconds})
+
+
+def test_floor_is_the_controllers_gait():
+    # 0.6 s: past the start-up of the gait's ramp, both hips moving
+    sc = _scenario(0.6)
+    t_floor, y_floor = rtf.run_exudyn_alone(sc, floor=True)
+    t_ref, y_ref = rtf.run_exudyn_alone(sc, floor=False)
+    assert y_floor == y_ref  # bit for bit: the same torques every step
+    # the hips apart (at rest they are level): the ramped-up gait, not a rest state
+    assert abs(y_ref[0] - y_ref[1]) > 1e-3
+    for t in (t_floor, t_ref):
+        assert 0.0 < t.loop_wall < t.wall and 0.0 < t.loop_cpu <= t.cpu
+
+
+def test_cosim_loop_timing_brackets_the_steps(tmp_path):
+    sc = _scenario(0.2)
+    mech = {"mechanics only": 0}
+    t = rtf.run_cosim(sc, tmp_path / "x.mcap", mech)
+    assert 0.0 < mech["mechanics only"] / 1e9 < t.loop_wall < t.wall
