@@ -435,6 +435,9 @@ def message_frame_bits(msg: can.Message) -> int:
     return frame_bits(msg.arbitration_id, msg.data, msg.is_extended_id)
 
 
+_pattern_stats = getattr(can_frames(), "pattern_stats", None)  # None: the Python statements
+
+
 def arbitration_key(arbitration_id: int, is_extended: bool) -> int:
     """Integer that orders frames as CAN arbitration does (smaller wins).
 
@@ -497,8 +500,6 @@ class _Pattern:
     def __init__(self, key, msgs, order, ends, bits, busy, deadlines, counted):
         """``key``: the batch's pattern (t_off, arbitration key, bits per frame, in send
         order), ``msgs`` its frames; ``order`` / ``ends``: the schedule."""
-        latencies = [ends[j] - key[3 * i] for j, i in enumerate(order)]  # ready -> delivery
-        ids = [msgs[i].arbitration_id for i in order]
         self.order: tuple[int, ...] = order  # batch index of each delivered frame, in order
         self.identity = order == tuple(range(len(order)))  # delivered in send order
         self.frames = len(order)
@@ -506,6 +507,19 @@ class _Pattern:
         self.last: int = ends[-1]  # the bus is idle from here on
         self.bits: int = bits
         self.busy: int = busy
+        self.unfolded = 0  # hits not yet added to the per-id statistics
+        # the statements below in C (can_frames.c pattern_stats): a one-off pattern (CAN FD
+        # payloads change the stuff bits) is made at every step; None: they run here
+        stats = (
+            None
+            if _pattern_stats is None
+            else _pattern_stats(key, msgs, order, ends, deadlines, counted)
+        )
+        if stats is not None:
+            self.max_latency, self.per_id, self.misses, self.counted_misses = stats
+            return
+        latencies = [ends[j] - key[3 * i] for j, i in enumerate(order)]  # ready -> delivery
+        ids = [msgs[i].arbitration_id for i in order]
         self.max_latency: int = max(latencies)
         per: dict[int, list[int]] = {}  # id -> frames, latency sum, min, max, deadline misses
         for aid, lat in zip(ids, latencies, strict=True):
@@ -523,7 +537,6 @@ class _Pattern:
         self.per_id = tuple((aid, *s) for aid, s in per.items())
         self.misses = sum(s[4] for s in per.values())
         self.counted_misses = sum(s[4] for aid, s in per.items() if aid in counted)
-        self.unfolded = 0  # hits not yet added to the per-id statistics
 
 
 class CanBus:
@@ -723,6 +736,7 @@ class CanBus:
         # a new batch on the idle bus scheduled in C (fast mode; None: the Python scheduler)
         self._schedule = native.schedule if native is not None and fidelity == "fast" else None
         self._replay = native.replay if native is not None and fidelity == "fast" else None
+        self._apply = native.apply_pattern if self._replay is not None else None
         self._batch = None  # fast mode's send in C, on _batch_msgs / _batch_key (kept lists)
         self._hits_folded = 0  # fast mode: replays already in the per-id statistics
         self._miss_replays = 0  # replays of new patterns scheduled in C (not cache hits)
@@ -985,6 +999,10 @@ class CanBus:
             self._miss_replays += 1
             if len(self._dirty) > self._pattern_cache_size:  # one-off patterns: fold now
                 self._fold()
+            # a new pattern every step where CAN FD payloads change the stuff bits: its
+            # replay below in C (can_frames.c apply_pattern; None: it did not run)
+            if self._apply is not None and (out := self._apply(self, t_ns, p)) is not None:
+                return out
         elif p is None or now + p.last > t_ns:
             return self._learn(t_ns, p is None)
         self._now_ns = t_ns

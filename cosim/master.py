@@ -301,7 +301,7 @@ class Master:
         self.can_log_path = scenario.can_log_path()
         self.can_log: CanLog | None = None  # opened by run()
         self._frames_to = None  # /can recording (run())
-        self._one_link = None  # _deliver's short path (run())
+        self._quiet_links = None  # _deliver's short path (run())
         # called after every step with the global time (cosim/can_interface.py example)
         self.step_hooks: list = []
         self._offset_s = 0.0  # global minus fast clock (accelerated endurance)
@@ -588,8 +588,8 @@ class Master:
                 rec.close()
                 raise
         self._frames_to = self._frame_recording(rec)
-        quiet = len(self.links) == 1 and self.can_log is None and self._frames_to is None
-        self._one_link = self.links[0] if quiet else None  # _deliver's short path
+        quiet = self.can_log is None and self._frames_to is None
+        self._quiet_links = tuple(self.links) if quiet else None  # _deliver's short path
         status, error, k, cut_off, failure = "completed", None, 0, False, None
         n_steps = sc.n_steps  # global steps (jumps of the accelerated mode count)
         record_every = sc.record_every  # a computed property: once, not every step
@@ -933,8 +933,9 @@ class Master:
         With ``count_late``, commands arriving now (sent in the previous step) are late.
         The deliveries also go to the CAN log and the /can topic when enabled (merged in
         delivery-time order when there are several buses)."""
-        if self._one_link is not None:  # one bus, and its frames go nowhere else
-            self._one_link.advance(t_ns, count_late)
+        if self._quiet_links is not None:  # the frames go nowhere else: no merge, no sort
+            for link in self._quiet_links:
+                link.advance(t_ns, count_late)
             return
         seen = []
         for link in self.links:

@@ -888,77 +888,21 @@ static int set_mslot(PyObject *m, int i, PyObject *v)
     return PyObject_SetAttrString(m, mslot_names[i], v);
 }
 
-/* replay(bus, t_ns) -> list | None: the cache-hit path of cosim/can_bus.py
- * CanBus._advance_fast, the same statements in the same order: the batch sent since the last
- * advance on the idle bus matches a cached pattern whose frames all end by t_ns -> set the bus
- * time, deliver the batch in the pattern's order with its delivery times (``timestamp`` in s,
- * ``channel`` = the bus name where None), add the pattern's counts to the bus statistics and
- * call the listeners.  None (nothing changed) for everything else: the Python path runs. */
-static PyObject *replay(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+/* The statements of CanBus._advance_fast_py from ``self._now_ns = t_ns`` on, for a pattern
+ * ``p`` of the batch (``order`` / ``ends`` checked against it: indices in range, ints): the
+ * frames delivered, bus and pattern statistics, listeners.  Returns the delivered list (a new
+ * reference) or NULL with an exception. */
+static PyObject *apply(PyObject *bus, PyObject *t_obj, long long now, PyObject *p,
+                       PyObject *msgs, PyObject *key, PyObject *order, PyObject *ends)
 {
-    (void)mod;
-    if (nargs != 2) {
-        PyErr_SetString(PyExc_TypeError, "replay(bus, t_ns)");
-        return NULL;
-    }
-    PyObject *bus = args[0], *msgs = NULL, *key = NULL, *v = NULL, *pk = NULL, *patterns = NULL;
-    PyObject *p = NULL, *out = NULL, *out_ns = NULL, *order = NULL, *ends = NULL, *name = NULL;
-    PyObject *result = NULL;
+    PyObject *v = NULL, *out = NULL, *out_ns = NULL, *name = NULL, *result = NULL;
     int ok = 1;
-    const long long t = PyLong_AsLongLong(args[1]);
-    if (t == -1 && PyErr_Occurred()) return NULL;
-    const long long now = aget_ll(bus, &A__now_ns, &ok);
-    if (!ok) return NULL;
-    if (t < now) Py_RETURN_NONE; /* the Python path raises */
-    if ((msgs = aget(bus, &A__batch_msgs)) == NULL) goto done;
-    if ((key = aget(bus, &A__batch_key)) == NULL) goto done;
-    if (!PyList_CheckExact(msgs) || !PyList_CheckExact(key) || PyList_GET_SIZE(msgs) == 0) {
-        result = Py_None;
-        goto done;
-    }
-    if ((v = aget(bus, &A__idle)) == NULL) goto done;
-    if (v != Py_True) {
-        result = Py_None;
-        goto done;
-    }
-    if ((pk = PyList_AsTuple(key)) == NULL) goto done;
-    if ((patterns = aget(bus, &A__patterns)) == NULL) goto done;
-    if (!PyDict_CheckExact(patterns)) {
-        result = Py_None;
-        goto done;
-    }
-    p = PyDict_GetItemWithError(patterns, pk); /* borrowed */
-    if (p == NULL) {
-        if (!PyErr_Occurred()) result = Py_None;
-        goto done;
-    }
-    Py_INCREF(p);
+    const Py_ssize_t nb = PyList_GET_SIZE(msgs);
     const long long last = aget_ll(p, &A_last, &ok);
     if (!ok) goto done;
-    if (now + last > t) {
-        result = Py_None;
-        goto done;
-    }
-    if ((order = aget(p, &A_order)) == NULL || (ends = aget(p, &A_ends)) == NULL) goto done;
-    const Py_ssize_t nb = PyList_GET_SIZE(msgs);
-    if (!PyTuple_CheckExact(order) || !PyTuple_CheckExact(ends) ||
-        PyTuple_GET_SIZE(ends) != PyTuple_GET_SIZE(order) || PyTuple_GET_SIZE(order) != nb) {
-        result = Py_None; /* not a pattern of this batch: the Python path decides */
-        goto done;
-    }
-    for (Py_ssize_t j = 0; j < nb; j++) { /* the indices, before anything changes */
-        const Py_ssize_t i = PyLong_AsSsize_t(PyTuple_GET_ITEM(order, j));
-        if (i < 0 || i >= nb || !PyLong_CheckExact(PyTuple_GET_ITEM(ends, j))) {
-            PyErr_Clear();
-            result = Py_None;
-            goto done;
-        }
-    }
-    /* the hit: from here on the bus changes (the Python statements after the checks) */
-    Py_CLEAR(v);
     if ((v = aget(bus, &A__batch)) == NULL) goto done;
-    if (v != Py_None && PyObject_SetAttr(v, A_now.name, args[1]) < 0) goto done;
-    if (aset(bus, &A__now_ns, args[1]) < 0) goto done;
+    if (v != Py_None && PyObject_SetAttr(v, A_now.name, t_obj) < 0) goto done;
+    if (aset(bus, &A__now_ns, t_obj) < 0) goto done;
     Py_CLEAR(v);
     if ((v = aget(p, &A_identity)) == NULL) goto done;
     if (v == Py_True) {
@@ -1049,18 +993,249 @@ static PyObject *replay(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
     result = out;
 done:
     Py_XINCREF(result);
+    Py_XDECREF(v);
+    Py_XDECREF(out);
+    Py_XDECREF(out_ns);
+    Py_XDECREF(name);
+    return result;
+}
+
+/* The checks of a pattern against the batch (the Python path decides otherwise): 1 when
+ * ``order`` / ``ends`` are tuples of the batch's length with indices in range and int ends,
+ * 0 when not, -1 on an error. */
+static int pattern_fits(PyObject *order, PyObject *ends, Py_ssize_t nb)
+{
+    if (!PyTuple_CheckExact(order) || !PyTuple_CheckExact(ends) ||
+        PyTuple_GET_SIZE(ends) != PyTuple_GET_SIZE(order) || PyTuple_GET_SIZE(order) != nb)
+        return 0;
+    for (Py_ssize_t j = 0; j < nb; j++) { /* the indices, before anything changes */
+        const Py_ssize_t i = PyLong_AsSsize_t(PyTuple_GET_ITEM(order, j));
+        if (i < 0 || i >= nb || !PyLong_CheckExact(PyTuple_GET_ITEM(ends, j))) {
+            PyErr_Clear();
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* replay(bus, t_ns) -> list | None: the cache-hit path of cosim/can_bus.py
+ * CanBus._advance_fast, the same statements in the same order: the batch sent since the last
+ * advance on the idle bus matches a cached pattern whose frames all end by t_ns -> set the bus
+ * time, deliver the batch in the pattern's order with its delivery times (``timestamp`` in s,
+ * ``channel`` = the bus name where None), add the pattern's counts to the bus statistics and
+ * call the listeners.  None (nothing changed) for everything else: the Python path runs. */
+static PyObject *replay(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    (void)mod;
+    if (nargs != 2) {
+        PyErr_SetString(PyExc_TypeError, "replay(bus, t_ns)");
+        return NULL;
+    }
+    PyObject *bus = args[0], *msgs = NULL, *key = NULL, *v = NULL, *pk = NULL, *patterns = NULL;
+    PyObject *p = NULL, *order = NULL, *ends = NULL, *result = NULL;
+    int ok = 1;
+    const long long t = PyLong_AsLongLong(args[1]);
+    if (t == -1 && PyErr_Occurred()) return NULL;
+    const long long now = aget_ll(bus, &A__now_ns, &ok);
+    if (!ok) return NULL;
+    if (t < now) Py_RETURN_NONE; /* the Python path raises */
+    if ((msgs = aget(bus, &A__batch_msgs)) == NULL) goto done;
+    if ((key = aget(bus, &A__batch_key)) == NULL) goto done;
+    if (!PyList_CheckExact(msgs) || !PyList_CheckExact(key) || PyList_GET_SIZE(msgs) == 0) {
+        result = Py_None;
+        goto done;
+    }
+    if ((v = aget(bus, &A__idle)) == NULL) goto done;
+    if (v != Py_True) {
+        result = Py_None;
+        goto done;
+    }
+    if ((pk = PyList_AsTuple(key)) == NULL) goto done;
+    if ((patterns = aget(bus, &A__patterns)) == NULL) goto done;
+    if (!PyDict_CheckExact(patterns)) {
+        result = Py_None;
+        goto done;
+    }
+    p = PyDict_GetItemWithError(patterns, pk); /* borrowed */
+    if (p == NULL) {
+        if (!PyErr_Occurred()) result = Py_None;
+        goto done;
+    }
+    Py_INCREF(p);
+    const long long last = aget_ll(p, &A_last, &ok);
+    if (!ok) goto done;
+    if (now + last > t) {
+        result = Py_None;
+        goto done;
+    }
+    if ((order = aget(p, &A_order)) == NULL || (ends = aget(p, &A_ends)) == NULL) goto done;
+    const int fits = pattern_fits(order, ends, PyList_GET_SIZE(msgs));
+    if (fits <= 0) {
+        if (fits == 0) result = Py_None; /* not a pattern of this batch */
+        goto done;
+    }
+    /* the hit: from here on the bus changes (the Python statements after the checks) */
+    result = apply(bus, args[1], now, p, msgs, key, order, ends); /* a new reference */
+    goto cleanup;
+done:
+    Py_XINCREF(result);
+cleanup:
     Py_XDECREF(msgs);
     Py_XDECREF(key);
     Py_XDECREF(v);
     Py_XDECREF(pk);
     Py_XDECREF(patterns);
     Py_XDECREF(p);
-    Py_XDECREF(out);
-    Py_XDECREF(out_ns);
     Py_XDECREF(order);
     Py_XDECREF(ends);
-    Py_XDECREF(name);
     return result;
+}
+
+/* apply_pattern(bus, t_ns, p): the replay of CanBus._advance_fast_py for a pattern found or
+ * made by the Python path (a new pattern scheduled in C: its statements from
+ * ``self._now_ns = t_ns`` on) -- the delivered list, or None when ``p`` does not fit the
+ * batch (nothing changed: the Python statements run). */
+static PyObject *apply_pattern(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    (void)mod;
+    if (nargs != 3) {
+        PyErr_SetString(PyExc_TypeError, "apply_pattern(bus, t_ns, pattern)");
+        return NULL;
+    }
+    PyObject *bus = args[0], *p = args[2], *msgs = NULL, *key = NULL, *order = NULL;
+    PyObject *ends = NULL, *result = NULL;
+    int ok = 1;
+    const long long now = aget_ll(bus, &A__now_ns, &ok);
+    if (!ok) return NULL;
+    if ((msgs = aget(bus, &A__batch_msgs)) == NULL || (key = aget(bus, &A__batch_key)) == NULL ||
+        (order = aget(p, &A_order)) == NULL || (ends = aget(p, &A_ends)) == NULL)
+        goto done;
+    if (!PyList_CheckExact(msgs) || !PyList_CheckExact(key)) {
+        result = Py_None;
+        goto done;
+    }
+    const int fits = pattern_fits(order, ends, PyList_GET_SIZE(msgs));
+    if (fits <= 0) {
+        if (fits == 0) result = Py_None;
+        goto done;
+    }
+    result = apply(bus, args[1], now, p, msgs, key, order, ends); /* a new reference */
+    goto cleanup;
+done:
+    Py_XINCREF(result);
+cleanup:
+    Py_XDECREF(msgs);
+    Py_XDECREF(key);
+    Py_XDECREF(order);
+    Py_XDECREF(ends);
+    return result;
+}
+
+/* pattern_stats(key, msgs, order, ends, deadlines, counted) -> (max_latency, per_id, misses,
+ * counted_misses): the statistics of cosim/can_bus.py _Pattern.__init__, the same
+ * statements: latency = ends[j] - key[3 * order[j]] (ready -> delivery) of each delivered
+ * frame j; per arbitration id, in the order the ids first appear among the deliveries,
+ * (id, frames, latency sum, min, max, deadline misses), a miss being a latency above the
+ * id's entry in ``deadlines`` (a dict); ``counted``: a frozenset of ids.  None when a value
+ * does not fit the C integers or a frame is not a Message of message()'s class (the Python
+ * statements run). */
+static PyObject *pattern_stats(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    (void)mod;
+    if (nargs != 6 || !PyTuple_CheckExact(args[0]) || !PyList_CheckExact(args[1]) ||
+        !PyTuple_CheckExact(args[2]) || !PyTuple_CheckExact(args[3]) ||
+        !PyDict_CheckExact(args[4]) || !PyFrozenSet_CheckExact(args[5])) {
+        PyErr_SetString(PyExc_TypeError,
+                        "pattern_stats(key: tuple, msgs: list, order: tuple, ends: tuple, "
+                        "deadlines: dict, counted: frozenset)");
+        return NULL;
+    }
+    PyObject *key = args[0], *msgs = args[1], *order = args[2], *ends = args[3];
+    PyObject *deadlines = args[4], *counted = args[5];
+    const Py_ssize_t n = PyTuple_GET_SIZE(order);
+    if (n == 0 || PyTuple_GET_SIZE(ends) != n || n > 256) Py_RETURN_NONE;
+    PyObject *ids[256]; /* borrowed from the messages (alive: msgs holds them) */
+    long long lat[256], dl[256];
+    int has_dl[256], slot[256], n_ids = 0;
+    long long max_lat = 0;
+    for (Py_ssize_t j = 0; j < n; j++) {
+        const Py_ssize_t i = PyLong_AsSsize_t(PyTuple_GET_ITEM(order, j));
+        if (i < 0 || i >= PyList_GET_SIZE(msgs) || 3 * i >= PyTuple_GET_SIZE(key)) {
+            PyErr_Clear();
+            Py_RETURN_NONE;
+        }
+        int of = 0;
+        const long long e = PyLong_AsLongLongAndOverflow(PyTuple_GET_ITEM(ends, j), &of);
+        if (of || (e == -1 && PyErr_Occurred())) {
+            PyErr_Clear();
+            Py_RETURN_NONE;
+        }
+        const long long r = PyLong_AsLongLongAndOverflow(PyTuple_GET_ITEM(key, 3 * i), &of);
+        if (of || (r == -1 && PyErr_Occurred())) {
+            PyErr_Clear();
+            Py_RETURN_NONE;
+        }
+        lat[j] = e - r;
+        if (j == 0 || lat[j] > max_lat) max_lat = lat[j];
+        PyObject *m = PyList_GET_ITEM(msgs, i), *aid;
+        if (mslot_type == NULL || Py_TYPE(m) != mslot_type) Py_RETURN_NONE; /* Python's */
+        aid = *(PyObject **)((char *)m + mslot_off[M_ID]); /* the message holds it */
+        if (aid == NULL || !PyLong_CheckExact(aid)) Py_RETURN_NONE;
+        int k = 0; /* the id's slot: the ids seen so far are few (one per node) */
+        while (k < n_ids) {
+            const int eq = PyObject_RichCompareBool(ids[k], aid, Py_EQ);
+            if (eq < 0) return NULL;
+            if (eq) break;
+            k++;
+        }
+        if (k == n_ids) {
+            ids[n_ids++] = aid;
+            PyObject *d = PyDict_GetItemWithError(deadlines, aid); /* borrowed */
+            if (d == NULL && PyErr_Occurred()) return NULL;
+            has_dl[k] = d != NULL;
+            if (d != NULL) {
+                dl[k] = PyLong_AsLongLongAndOverflow(d, &of);
+                if (of || (dl[k] == -1 && PyErr_Occurred())) {
+                    PyErr_Clear();
+                    Py_RETURN_NONE;
+                }
+            }
+        }
+        slot[j] = k;
+    }
+    long long cnt[256] = {0}, sum[256] = {0}, lo[256], hi[256], miss[256] = {0};
+    for (Py_ssize_t j = 0; j < n; j++) {
+        const int k = slot[j];
+        const long long x = lat[j];
+        const int mi = has_dl[k] && x > dl[k];
+        if (cnt[k] == 0) lo[k] = hi[k] = x;
+        else {
+            if (x < lo[k]) lo[k] = x;
+            if (x > hi[k]) hi[k] = x;
+        }
+        cnt[k] += 1;
+        sum[k] += x;
+        miss[k] += mi;
+    }
+    long long misses = 0, counted_misses = 0;
+    PyObject *per = PyTuple_New(n_ids);
+    if (per == NULL) return NULL;
+    for (int k = 0; k < n_ids; k++) {
+        PyObject *row = Py_BuildValue("(OLLLLL)", ids[k], cnt[k], sum[k], lo[k], hi[k], miss[k]);
+        if (row == NULL) {
+            Py_DECREF(per);
+            return NULL;
+        }
+        PyTuple_SET_ITEM(per, k, row);
+        misses += miss[k];
+        const int c = PySet_Contains(counted, ids[k]);
+        if (c < 0) {
+            Py_DECREF(per);
+            return NULL;
+        }
+        if (c) counted_misses += miss[k];
+    }
+    return Py_BuildValue("(LNLL)", max_lat, per, misses, counted_misses);
 }
 
 /* ---- the DBC nodes' per-frame methods (cosim/can_nodes.py), the same statements on the
@@ -1661,6 +1836,10 @@ static PyMethodDef methods[] = {
      "CanRouter.deliver's loop (see the source)"},
     {"replay", (PyCFunction)(void (*)(void))replay, METH_FASTCALL,
      "the fast mode's cache hit (see the source)"},
+    {"apply_pattern", (PyCFunction)(void (*)(void))apply_pattern, METH_FASTCALL,
+     "the fast mode's replay of a pattern the Python path found or made (see the source)"},
+    {"pattern_stats", (PyCFunction)(void (*)(void))pattern_stats, METH_FASTCALL,
+     "_Pattern's latency statistics (see the source)"},
     {"drive_feedback", (PyCFunction)(void (*)(void))drive_feedback, METH_FASTCALL,
      "DriveNode.feedback_frame"},
     {"drive_command_in", (PyCFunction)(void (*)(void))drive_command_in, METH_FASTCALL,

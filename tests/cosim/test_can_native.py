@@ -124,6 +124,7 @@ def test_cache_hits_replayed_in_c_equal_the_python_replay(monkeypatch, cf, liste
         )
         if not use_c:
             monkeypatch.setattr(bus, "_replay", None)
+            monkeypatch.setattr(bus, "_apply", None)
         seen = []
         if listener:
             bus.listeners.append(lambda out: seen.append([m.arbitration_id for m in out]))
@@ -149,3 +150,38 @@ def test_cache_hits_replayed_in_c_equal_the_python_replay(monkeypatch, cf, liste
     with_c = run(True)
     assert with_c == run(False)
     assert with_c[4] < 400 - 100  # mostly hits: the replay ran
+
+
+def test_pattern_statistics_in_c_equal_the_python_statements(monkeypatch, cf):
+    """`pattern_stats` (can_frames.c) against _Pattern's Python statements: random batches
+    with repeated ids, out-of-order deliveries, deadlines (met, missed, none) and counted ids;
+    frames not of message()'s class take the Python path."""
+    from cosim import can_bus
+
+    cf.message(can.Message, 0.0, 1, False, bytearray(8))  # learns the Message class's slots
+    rng = random.Random(11)
+    cases = 0
+    for _ in range(300):
+        n = rng.randrange(1, 9)
+        ids = [rng.choice((0x80, 0x181, 0x182, 0x201, 0x1FFFFFFF)) for _ in range(n)]
+        msgs = [can.Message(arbitration_id=a, data=bytes(8)) for a in ids]
+        key = tuple(x for _ in range(n) for x in (rng.randrange(0, 500_000), 0, 100))
+        order = tuple(rng.sample(range(n), n))
+        ends = tuple(sorted(rng.randrange(500_000, 2_000_000) for _ in range(n)))
+        deadlines = {a: rng.randrange(100_000, 1_500_000) for a in set(ids) if rng.random() < 0.7}
+        counted = frozenset(a for a in set(ids) if rng.random() < 0.5)
+        got = can_bus._Pattern(key, msgs, order, ends, 0, 0, deadlines, counted)
+        monkeypatch.setattr(can_bus, "_pattern_stats", None)
+        want = can_bus._Pattern(key, msgs, order, ends, 0, 0, deadlines, counted)
+        monkeypatch.undo()
+        for name in can_bus._Pattern.__slots__:
+            assert getattr(got, name) == getattr(want, name), name
+        cases += got.misses > 0
+    assert cases > 50  # deadline misses were part of it
+    assert cf.pattern_stats(key, msgs, order, ends, deadlines, counted) is not None
+
+    class Frame(can.Message):  # another class: the C declines, the Python statements run
+        __slots__ = ()
+
+    msgs = [Frame(arbitration_id=a, data=bytes(8)) for a in ids]
+    assert cf.pattern_stats(key, msgs, order, ends, deadlines, counted) is None
