@@ -44,6 +44,7 @@ from __future__ import annotations
 
 import bisect
 import functools
+import gc
 import importlib.metadata
 import json
 import math
@@ -609,6 +610,11 @@ class Master:
             self.step_hooks,
         )
         event_lists = self._event_lists()
+        # The objects built so far live through the run: out of the cyclic GC's way while it
+        # runs (a full collection walks the whole heap -- numpy, scipy, Exudyn, pydantic --
+        # ~0.2 s each, triggered by objects the run keeps, e.g. the CAN pattern cache: 1-3
+        # per AutoLEE-II run); given back at the end
+        gc.freeze()
         try:
             self._board.start(0)  # CiA 402: drives power on (boot-up) with the main board
             self._record(rec, 0)
@@ -677,6 +683,7 @@ class Master:
             )
             failure = err
         finally:
+            gc.unfreeze()
             if old_term is not None:
                 signal.signal(signal.SIGTERM, old_term)
             prog.stop()
