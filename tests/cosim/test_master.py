@@ -1,5 +1,7 @@
 """Master loop with a mock mechanics component: wiring, CAN timing, failure handling."""
 
+import gc
+
 import numpy as np
 import pytest
 
@@ -45,6 +47,20 @@ def test_failure_mid_run_leaves_readable_mcap(tmp_path, mock_rig):
     assert err and err[0]["t_s"] == pytest.approx(0.5)
     assert run.topics["joints"].t_s[-1] == pytest.approx(0.5)  # everything up to the failure
     assert len(run.json["/checks"]) == len(scenario().checks)
+
+
+def test_run_gives_the_frozen_objects_back_to_the_gc(tmp_path, mock_rig):
+    # Master.run freezes the objects built before its loop (gc.freeze); after a run, also a
+    # failed one, nothing stays frozen: a sweep's earlier runs must stay collectable
+    m = Master(scenario(duration_s=0.05), tmp_path / "r.mcap", mechanics=mock_rig())
+    seen = []
+    m.step_hooks.append(lambda *a: seen.append(gc.get_freeze_count()))
+    m.run(progress=False)
+    assert seen and min(seen) > 0 and gc.get_freeze_count() == 0
+    m = Master(scenario(), tmp_path / "f.mcap", mechanics=mock_rig(fail_at_s=0.02))
+    with pytest.raises(StepError):
+        m.run(progress=False)
+    assert gc.get_freeze_count() == 0
 
 
 def test_interrupt_keeps_results(tmp_path, mock_rig, monkeypatch):
