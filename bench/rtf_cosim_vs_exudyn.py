@@ -18,8 +18,9 @@ minutes: the pairs show the spread); the best of each gives the ratios:
 3. "with the Python controller": the same loop with the controller's Python reference
    evaluated every step (PdTrajectory: its gait reference costs ~10-30 us per step, the
    cost of a user's Exudyn script that computes the gait in Python); AutoLEE-II: the 3D
-   model with ideal joint torques from the zmp_com Python reference (its preview control
-   ~20 us per step), no floor.
+   model with ideal joint torques from the zmp_com Python reference (~230 us per step
+   beside the mechanics' ~600, measured 2026-12-13), no floor (its preview control feeds
+   back the state: no reference to precompute).
 
 Each is timed twice: the whole run from the model's initialization on (co-simulation:
 ``Master.run``, initialization, recorder start, metadata and closing included; alone:
@@ -28,11 +29,13 @@ recorded sample to the last, i.e. the loop of ``Master.run``), the rate a long r
 approaches.  The co-simulation's construction (``Master(...)``) and the model's build are
 outside both, on both sides.
 
-4. the co-simulation again with every component call timed, for µs per step per component
-   (the timers add ~0.2 µs per call; 'master' is the remainder: wiring, routing, checks).
+4. the co-simulation again with the phases of the master's step timed at the master's own
+   calls (`_instrument`), for µs per step per phase; the wrappers' own cost is estimated
+   (`_wrapper_ns`, it differs in the loop) and the remainder is the master's loop, the
+   online checks and the cycle metrics.
 
 Every ratio is also given from the main thread's CPU time of the same runs (less sensitive
-to the virtual machine's stolen time: see ``CPU``).  Reported as ratios measured in this
+to the virtual machine's stolen time: see ``Timing``).  Reported as ratios measured in this
 one run (DESIGN.md: speed targets are benchmarks, not timed unit tests).  Interleave nothing
 else on the machine while it runs.
 """

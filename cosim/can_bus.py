@@ -508,8 +508,9 @@ class _Pattern:
         self.bits: int = bits
         self.busy: int = busy
         self.unfolded = 0  # hits not yet added to the per-id statistics
-        # the statements below in C (can_frames.c pattern_stats): a one-off pattern (CAN FD
-        # payloads change the stuff bits) is made at every step; None: they run here
+        # the statements below in C (can_frames.c pattern_stats): CAN FD payloads change the
+        # stuff bits, so AutoLEE-II's buses make a pattern on about every other advance;
+        # None: they run here
         stats = (
             None
             if _pattern_stats is None
@@ -999,8 +1000,7 @@ class CanBus:
             self._miss_replays += 1
             if len(self._dirty) > self._pattern_cache_size:  # one-off patterns: fold now
                 self._fold()
-            # a new pattern every step where CAN FD payloads change the stuff bits: its
-            # replay below in C (can_frames.c apply_pattern; None: it did not run)
+            # its replay below in C (can_frames.c apply_pattern; None: it did not run)
             if self._apply is not None and (out := self._apply(self, t_ns, p)) is not None:
                 return out
         elif p is None or now + p.last > t_ns:

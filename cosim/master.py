@@ -612,8 +612,8 @@ class Master:
         event_lists = self._event_lists()
         # The objects built so far live through the run: out of the cyclic GC's way while it
         # runs (a full collection walks the whole heap -- numpy, scipy, Exudyn, pydantic --
-        # ~0.2 s each, triggered by objects the run keeps, e.g. the CAN pattern cache: 1-3
-        # per AutoLEE-II run); given back at the end
+        # 60-240 ms each, triggered by what the run keeps, e.g. the CAN pattern cache: five in
+        # a 35 s AutoLEE-II walk; docs/decisions.md); given back at the end
         gc.freeze()
         try:
             self._board.start(0)  # CiA 402: drives power on (boot-up) with the main board
