@@ -194,13 +194,9 @@ def check_parameter_events(scenario: Scenario, spec: ControllerSpec | None) -> N
                 raise ConfigError(f"{scenario.source_path}: events[{i}]: {problem}")
 
 
-def _versions() -> dict[str, str]:
-    """The versions the run's metadata names (a copy: the caller may add to it)."""
-    return dict(_installed_versions())
-
-
 @functools.cache  # ~30 ms (importlib.metadata parses each METADATA file): once per process
-def _installed_versions() -> dict[str, str]:
+def _versions() -> dict[str, str]:
+    """The versions the run's metadata names (cached: copy before changing it)."""
     out = {"python": sys.version.split()[0], "platform": platform.platform()}
     for dist in (
         "exocosim",
@@ -514,7 +510,7 @@ class Master:
         sc = self.sc
         return {
             "scenario": {"name": sc.name, "path": str(sc.source_path), "text": sc.source_text},
-            "versions": _versions(),
+            "versions": dict(_versions()),
             "fmu": {k: str(v) for k, v in self.ctrl.identity.items()},
             "controller_parameters": {k: repr(v) for k, v in self.ctrl_params.items()},
             "mechanics": {

@@ -10,24 +10,9 @@ H = 1e-3
 T = 1.25  # cycle [s]
 
 
-def _metrics(sig: dict) -> CycleMetrics:
-    return CycleMetrics(
-        ("a", "b"),
-        phase=(sig["phase"], 0),
-        tau=[(sig["tau"], 0), (sig["tau"], 1)],
-        power=[(sig["p"], 0), (sig["p"], 1)],
-        e_batt=(sig["e"], 0),
-        q=[(sig["q"], 0), (sig["q"], 1)],
-        q_ref=[(sig["qr"], 0), (sig["qr"], 1)],
-        speed=(sig["v"], 0),
-        feet=[((sig["fn"], 0), (sig["cop"], 0)), ((sig["fn"], 1), (sig["cop"], 1))],
-        foot_labels=("l", "r"),
-    )
-
-
-def test_known_signals_give_known_metrics():
+def test_known_signals_give_known_metrics(two_joint_cycle_metrics):
     sig = {k: [0.0, 0.0] for k in ("phase", "tau", "p", "e", "q", "qr", "v", "fn", "cop")}
-    m = _metrics(sig)
+    m = two_joint_cycle_metrics(sig)
     records = []
     for k in range(1, round(3.6 / H)):
         t = k * H
@@ -60,9 +45,9 @@ def test_known_signals_give_known_metrics():
     assert r["cop_excursion_m"]["r"] is None
 
 
-def test_a_cycle_cut_by_a_restart_is_not_reported():
+def test_a_cycle_cut_by_a_restart_is_not_reported(two_joint_cycle_metrics):
     sig = {k: [0.0, 0.0] for k in ("phase", "tau", "p", "e", "q", "qr", "v", "fn", "cop")}
-    m = _metrics(sig)
+    m = two_joint_cycle_metrics(sig)
     out = []
     for k in range(1, round(3.6 / H)):
         t = k * H

@@ -40,21 +40,10 @@ def _signals(rng: random.Random, k: int, sig: dict) -> None:
         sig["p"][1] = 3  # an int sample: the Python path takes this step
 
 
-def _run_cycles(use_c: bool, monkeypatch) -> list:
+def _run_cycles(use_c: bool, monkeypatch, build) -> list:
     monkeypatch.setattr(cm, "_c", cm._c if use_c else None)
     sig = {k: [0.0, 0.0] for k in ("phase", "tau", "p", "e", "q", "qr", "v", "fn", "cop")}
-    m = cm.CycleMetrics(
-        ("a", "b"),
-        phase=(sig["phase"], 0),
-        tau=[(sig["tau"], 0), (sig["tau"], 1)],
-        power=[(sig["p"], 0), (sig["p"], 1)],
-        e_batt=(sig["e"], 0),
-        q=[(sig["q"], 0), (sig["q"], 1)],
-        q_ref=[(sig["qr"], 0), (sig["qr"], 1)],
-        speed=(sig["v"], 0),
-        feet=[((sig["fn"], 0), (sig["cop"], 0)), ((sig["fn"], 1), (sig["cop"], 1))],
-        foot_labels=("l", "r"),
-    )
+    m = build(sig)
     rng = random.Random(7)
     out = []
     for k in range(1, 8000):
@@ -64,10 +53,10 @@ def _run_cycles(use_c: bool, monkeypatch) -> list:
     return out
 
 
-def test_cycle_accumulation_in_c_equals_python(monkeypatch):
-    with_c = _run_cycles(True, monkeypatch)
+def test_cycle_accumulation_in_c_equals_python(monkeypatch, two_joint_cycle_metrics):
+    with_c = _run_cycles(True, monkeypatch, two_joint_cycle_metrics)
     assert len(with_c) >= 5
-    assert with_c == _run_cycles(False, monkeypatch)
+    assert with_c == _run_cycles(False, monkeypatch, two_joint_cycle_metrics)
 
 
 def _run_checks(use_c: bool, monkeypatch) -> list:
