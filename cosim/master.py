@@ -48,11 +48,11 @@ import gc
 import importlib.metadata
 import json
 import math
-import operator
 import platform
 import signal
 import sys
 import time
+from array import array
 from dataclasses import asdict, dataclass, field, is_dataclass
 from pathlib import Path
 
@@ -352,7 +352,6 @@ class Master:
             link.wire(self._m_q, self._m_qd, self._e_tau, self._e_tw)
 
         self.groups, self._group_sources = self._signal_groups()
-        self._group_runs = [_gather_runs(src) for src in self._group_sources]
         self.cycle_metrics = self._cycle_metrics()
         try:  # bad check signals fail at build time, before anything runs
             self._check_src = self._check_sources()
@@ -1026,7 +1025,8 @@ class Master:
         as plans of (destination, index, source, index), built once the components are
         initialised (their port lists are fixed from then on); `_copy` runs a plan, in C
         (cosim/native/wiring.c) when every list is a plain list.  Also picks the drive loop
-        of step 5 (`_setpoints`: in C for DBC drives)."""
+        of step 5 (`_setpoints`: in C for DBC drives) and the recorded sample's plan
+        (`_record`: `_gather`, in C for plain lists)."""
         cu, my, eu, ey, mu = self.ctrl.u, self.mech.y, self.elec.u, self.elec.y, self.mech.u
         to_ctrl = []
         for i, (q, qd, tm, j) in enumerate(self._board.feedback):  # decoded per joint
@@ -1055,6 +1055,12 @@ class Master:
             and all(type(d) is DriveNode for d in self.drives)
         )  # CiA 402 drives have their own watchdog
         self._setpoints = can_nodes._c_nodes.drive_setpoints if c_drives else _drive_setpoints
+        # the recorded sample: every group's values in one row of doubles (recorder.write_row)
+        runs = _row_runs([x for src in self._group_sources for x in src])
+        self._row_plan = tuple((obj.y, a, b) for obj, a, b in runs)
+        self._row = array("d", bytes(8 * sum(b - a for _, a, b in runs)))
+        c_row = _c_gather is not None and all(type(y) is list for y, _, _ in self._row_plan)
+        self._gather = _c_gather if c_row else _gather
 
     def _step(self, k: int) -> None:
         """One communication step t = k*h -> t+h (numbered as in the module docstring)."""
@@ -1110,15 +1116,8 @@ class Master:
             p[2] = link.late_commands
             p[3] = sum(self.drives[i].timeouts for i in link.drives)
             p[4] = link.bus.deadline_misses
-        for gi, runs in enumerate(self._group_runs):
-            if len(runs) == 1:
-                obj, get = runs[0]
-                rec.write(gi, t_ns, get(obj.y))
-            else:
-                values = []
-                for obj, get in runs:
-                    values += get(obj.y)
-                rec.write(gi, t_ns, values)
+        self._gather(self._row_plan, self._row)
+        rec.write_row(t_ns, self._row)
 
     def _electrical_events(self, rec: McapRecorder, offset_s: float) -> None:
         for t_fast, kind, details in self.elec.events:
@@ -1171,6 +1170,7 @@ class Master:
 
 
 _c_copy = getattr(wiring(), "copy", None)  # None: no C helpers, the loop below
+_c_gather = getattr(wiring(), "gather", None)  # None: `_gather`
 
 
 def _drive_setpoints(drives, t_ns: int, timed_out: list, eu: list, offset: int) -> list[int]:
@@ -1191,30 +1191,25 @@ def _copy(plan: tuple) -> None:
         dst[i] = src[j]
 
 
-def _gather_runs(src: list[tuple[object, int]]) -> list[tuple[object, object]]:
-    """A group's (component, index) sources as runs of one component's outputs, each read
-    by one C-level call: a slice for consecutive indices of a list (a new list: the
-    recorder may keep it), else an itemgetter (a tuple)."""
-    runs: list[tuple[object, list[int]]] = []
+def _row_runs(src: list[tuple[object, int]]) -> list[tuple[object, int, int]]:
+    """The recorded (component, index) sources as runs (component, start, stop) of
+    consecutive outputs of one component: one slice each."""
+    runs: list[list] = []
     for obj, i in src:
-        if runs and runs[-1][0] is obj:
-            runs[-1][1].append(i)
+        if runs and runs[-1][0] is obj and runs[-1][2] == i:
+            runs[-1][2] = i + 1
         else:
-            runs.append((obj, [i]))
-    out = []
-    for obj, idx in runs:
-        if isinstance(obj.y, list) and idx == list(range(idx[0], idx[-1] + 1)):
-            get = operator.itemgetter(slice(idx[0], idx[-1] + 1))
-        elif len(idx) > 1:
-            get = operator.itemgetter(*idx)
-        else:
-            get = (
-                operator.itemgetter(slice(idx[0], idx[0] + 1))
-                if isinstance(obj.y, list)
-                else (lambda y, i=idx[0]: (y[i],))
-            )
-        out.append((obj, get))
-    return out
+            runs.append([obj, i, i + 1])
+    return [(obj, a, b) for obj, a, b in runs]
+
+
+def _gather(plan: tuple, out: array) -> None:
+    """Fill ``out`` with the plan's (sequence, start, stop) slices, in order, as doubles (the
+    Python twin of cosim/native/wiring.c gather)."""
+    pos = 0
+    for y, a, b in plan:
+        out[pos : pos + b - a] = array("d", y[a:b])
+        pos += b - a
 
 
 def _bus_layout(sc: Scenario, n: int) -> tuple[CanBusSpec, ...]:

@@ -148,6 +148,15 @@ class McapRecorder:
         self._seq[group_index] += 1
         self.messages_written += 1
 
+    def write_row(self, t_ns: int, row) -> None:
+        """Record one sample of every group: ``row`` their values concatenated in group order
+        (a sequence of floats, e.g. an ``array('d')`` the caller reuses)."""
+        a = 0
+        for gi, g in enumerate(self.groups):
+            b = a + len(g.fields)
+            self.write(gi, t_ns, row[a:b])
+            a = b
+
     def write_can(self, frames, offset_s: float) -> None:
         """Record delivered CAN frames (python-can Messages, timestamp = delivery time on
         the bus clock; ``offset_s`` moves it to the global clock) on the /can topic."""

@@ -29,13 +29,14 @@ import os
 import signal
 import threading
 import weakref
+from array import array
 from pathlib import Path
 
 from cosim.recorder import McapRecorder, SignalGroup, frame_rows
 
 BATCH_OPS = 256  # calls per pipe message (one pickle): ~85 records of the LIPE groups
 CLOSE_TIMEOUT_S = 600.0  # the child finishes the file (last chunk, summary section)
-_WRITE, _FRAMES, _JSON, _META = range(4)
+_WRITE, _FRAMES, _JSON, _META, _ROW = range(5)
 
 
 _OPEN: weakref.WeakSet = weakref.WeakSet()  # recorders not closed yet
@@ -94,9 +95,14 @@ def _serve(conn, parent_end, path, groups, metadata, chunk_size_bytes) -> None:
                 break
             if batch is None:
                 break
+            batch, rows = batch  # rows: the batch's write_row values, row after row
+            width, r = sum(len(g.fields) for g in groups), 0
             for op in batch:
                 kind = op[0]
-                if kind == _WRITE:
+                if kind == _ROW:
+                    rec.write_row(op[1], rows[r : r + width])
+                    r += width
+                elif kind == _WRITE:
                     rec.write(op[1], op[2], op[3])
                 elif kind == _FRAMES:
                     rec.write_frame_rows(op[1], op[2])
@@ -130,6 +136,7 @@ class RecorderProcess:
         self.groups = groups
         self.messages_written = 0
         self._ops: list[tuple] = []
+        self._rows = array("d")  # the values of the batch's write_row calls, concatenated
         self._closed = False
         ctx = multiprocessing.get_context("fork")
         self._conn, child = ctx.Pipe()
@@ -167,6 +174,13 @@ class RecorderProcess:
         """Record one sample of a group (``values``: a list the caller does not reuse)."""
         self._add((_WRITE, group_index, t_ns, values), 1)
 
+    def write_row(self, t_ns: int, row) -> None:
+        """One sample of every group (`McapRecorder.write_row`): the values go into the
+        batch's array of doubles (one copy; the pipe carries them as bytes, not as pickled
+        floats)."""
+        self._rows.extend(row)
+        self._add((_ROW, t_ns), len(self.groups))
+
     def write_can(self, frames, offset_s: float) -> None:
         rows = frame_rows(frames)
         self._add((_FRAMES, rows, offset_s), len(rows))
@@ -179,10 +193,11 @@ class RecorderProcess:
 
     def _flush(self) -> None:
         ops, self._ops = self._ops, []
+        rows, self._rows = self._rows, array("d")
         if self._conn.poll():  # the child stopped early and said why
             raise RecordingError(f"recording to {self.path} failed: {self._reply()}")
         try:
-            self._conn.send(ops)
+            self._conn.send((ops, rows))
         except OSError as err:
             raise RecordingError(
                 f"recording to {self.path} failed: the recorder process ended "

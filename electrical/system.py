@@ -59,6 +59,7 @@ from typing import Any, ClassVar
 
 from cosim.component import Port, flat_size, port_offsets
 from cosim.errors import ConfigError, StepError
+from cosim.native import battery as native_battery
 from cosim.native import electrical_step
 from cosim.native import joints as native_joints
 from electrical.battery import Battery, BatteryParams
@@ -1014,5 +1015,8 @@ class SourceWindow:
         return total / self.t
 
 
-# ElectricalSystem.step in C (None: the Python statements)
+# ElectricalSystem.step in C (None: the Python statements); it calls Battery's C twins of
+# step and outputs directly (no method frame: ~1 us each in a step, after the solver's)
 _c_step = getattr(electrical_step(), "step", None)
+if _c_step is not None and native_battery() is not None:
+    electrical_step().set_battery(Battery, native_battery().step, native_battery().outputs)

@@ -69,6 +69,38 @@ static PyObject *call(PyObject *obj, Attr *a, PyObject *const *args, size_t n)
     return r;
 }
 
+/* Battery.step / Battery.outputs run their C twins (cosim/native/battery.c) when it is
+ * built: called here directly on an object of exactly that class (set_battery), without
+ * the method's Python frame -- each costs ~1 us in a step, after the solver's */
+static PyObject *bat_type, *bat_fns[2]; /* NULL: the methods */
+
+static PyObject *bat_call(PyObject *bat, int k, Attr *a, PyObject **args, size_t n)
+{
+    if (bat_type == NULL || (PyObject *)Py_TYPE(bat) != bat_type) return call(bat, a, args + 1, n);
+    args[0] = bat;
+    return PyObject_Vectorcall(bat_fns[k], args, n + 1, NULL);
+}
+
+/* set_battery(cls, step, outputs) | set_battery(None, None, None) */
+static PyObject *set_battery(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    (void)mod;
+    if (nargs != 3 || (args[0] != Py_None && (!PyType_Check(args[0]) || !PyCallable_Check(args[1]) ||
+                                              !PyCallable_Check(args[2])))) {
+        PyErr_SetString(PyExc_TypeError, "set_battery(cls, step, outputs) or (None, None, None)");
+        return NULL;
+    }
+    Py_CLEAR(bat_type);
+    Py_CLEAR(bat_fns[0]);
+    Py_CLEAR(bat_fns[1]);
+    if (args[0] != Py_None) {
+        bat_type = Py_NewRef(args[0]);
+        bat_fns[0] = Py_NewRef(args[1]);
+        bat_fns[1] = Py_NewRef(args[2]);
+    }
+    Py_RETURN_NONE;
+}
+
 static PyObject *tail(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)mod;
@@ -143,16 +175,16 @@ static PyObject *tail(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
     const double de = p_chem * h - e_c; /* Kahan-compensated sum */
     const double e = e_batt + de;
     if (aset_d(sys, &A__e_c, (e - e_batt) - de) < 0 || aset_d(sys, &A__e_batt, e) < 0) goto done;
-    PyObject *a3[3] = {NULL, NULL, NULL};
-    if ((a3[0] = PyFloat_FromDouble(i_b)) == NULL) goto done;
-    a3[1] = args[4];
-    if ((a3[2] = PyFloat_FromDouble(t_amb)) == NULL) {
-        Py_DECREF(a3[0]);
+    PyObject *a3[4] = {NULL, NULL, NULL, NULL}; /* a3[0]: for bat_call */
+    if ((a3[1] = PyFloat_FromDouble(i_b)) == NULL) goto done;
+    a3[2] = args[4];
+    if ((a3[3] = PyFloat_FromDouble(t_amb)) == NULL) {
+        Py_DECREF(a3[1]);
         goto done;
     }
-    tmp = call(bat, &A_step, a3, 3); /* bat.step(i_b, h, t_amb) */
-    Py_DECREF(a3[0]);
-    Py_DECREF(a3[2]);
+    tmp = bat_call(bat, 0, &A_step, a3, 3); /* bat.step(i_b, h, t_amb) */
+    Py_DECREF(a3[1]);
+    Py_DECREF(a3[3]);
     if (tmp == NULL) goto done;
     Py_CLEAR(tmp);
     PyObject *a4[4] = {args[3], NULL, NULL, NULL};
@@ -164,7 +196,8 @@ static PyObject *tail(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
     if (tmp == NULL) goto done;
     Py_CLEAR(tmp);
     if (aset_d(sys, &A__v_bus, v_bus) < 0 || aset_d(sys, &A__i_b, i_b) < 0) goto done;
-    if ((out = call(bat, &A_outputs, NULL, 0)) == NULL) goto done;
+    PyObject *a0[1] = {NULL};
+    if ((out = bat_call(bat, 1, &A_outputs, a0, 0)) == NULL) goto done; /* bat.outputs() */
     if (!PyTuple_Check(out) || PyTuple_GET_SIZE(out) != 6) {
         PyErr_SetString(PyExc_TypeError, "tail: battery outputs");
         goto done;
@@ -294,6 +327,8 @@ done:
 static PyMethodDef methods[] = {
     {"step", (PyCFunction)(void (*)(void))step, METH_FASTCALL,
      "ElectricalSystem.step after its step-length test (see the source)"},
+    {"set_battery", (PyCFunction)(void (*)(void))set_battery, METH_FASTCALL,
+     "the battery class whose step / outputs C twins step calls directly"},
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_electrical_step", NULL, -1,

@@ -1,9 +1,11 @@
 """The master's port copies (cosim/master.py _wire_plans): the C copy (cosim/native/wiring.c)
-equals the Python loop, and a bad plan changes nothing."""
+equals the Python loop, and a bad plan changes nothing; the recorded sample's C gather equals
+its Python twin."""
 
 from __future__ import annotations
 
 import random
+from array import array
 
 import pytest
 
@@ -44,6 +46,48 @@ def test_c_copy_rejects_a_bad_plan_before_copying(c_copy):
     with pytest.raises(TypeError, match="entry 1"):
         c_copy(((dst, 1, src, 1), (dst, 0, (1.0,), 0)))
     assert dst == [0.0, 0.0]
+
+
+@pytest.fixture()
+def c_gather():
+    if master._c_gather is None:
+        pytest.skip("no C compiler or Python headers: the Python loop runs")
+    return master._c_gather
+
+
+def test_c_gather_equals_the_python_twin(c_gather):
+    rng = random.Random(5)
+    lists = [[rng.choice((rng.gauss(0.0, 1e3), -0.0, float("nan"), 7, True)) for _ in range(n)]
+             for n in (4, 9, 23)]  # fmt: skip
+    plan = []
+    for _ in range(30):
+        y = rng.choice(lists)
+        a = rng.randrange(len(y))
+        plan.append((y, a, rng.randrange(a, len(y) + 1)))  # empty ranges too
+    plan = tuple(plan)
+    n = sum(b - a for _, a, b in plan)
+    c_out, py_out = array("d", bytes(8 * n)), array("d", bytes(8 * n))
+    c_gather(plan, c_out)
+    master._gather(plan, py_out)
+    expected = array("d", [float(v) for y, a, b in plan for v in y[a:b]])
+    assert c_out.tobytes() == py_out.tobytes() == expected.tobytes()  # -0.0, NaN: bit for bit
+
+
+def test_c_gather_rejects_what_does_not_fit(c_gather):
+    y = [1.0, 2.0, 3.0]
+    out = array("d", bytes(16))
+    with pytest.raises(ValueError, match="1 values for 2 places"):
+        c_gather(((y, 0, 1),), out)
+    with pytest.raises(IndexError, match="entry 1"):
+        c_gather(((y, 0, 1), (y, 2, 4)), out)
+    with pytest.raises(IndexError, match="entry 0"):
+        c_gather(((y, 0, 3),), out)  # more values than places
+    with pytest.raises(TypeError, match="entry 0"):
+        c_gather((((1.0, 2.0), 0, 2),), out)
+    with pytest.raises(TypeError, match="real number"):
+        c_gather((([1.0, "x"], 0, 2),), out)
+    with pytest.raises(TypeError, match="doubles"):
+        c_gather(((y, 0, 2),), array("f", bytes(8)))
 
 
 @pytest.mark.parametrize("use_c", [True, False], ids=["c", "python"])

@@ -6,6 +6,7 @@ import subprocess
 import sys
 import textwrap
 import time
+from array import array
 
 import can
 import pytest
@@ -44,6 +45,32 @@ def test_same_bytes_as_the_in_process_recorder(tmp_path):
     assert proc.messages_written == 2000 + 2 * 10  # samples, JSON and CAN messages
     assert a.read_bytes() == b.read_bytes()
     assert read_run(b).complete
+
+
+def _fill_rows(rec, n=700):
+    row = array("d", [0.0] * 4)
+    for k in range(n):
+        row[:] = array("d", [0.1 * k, -0.0 if k % 7 == 0 else 1e-3 * k, 1.0 - 1e-7 * k, 24.0])
+        rec.write_row(k * 1_000_000, row)  # the caller reuses its row
+        if k % 100 == 3:
+            rec.write_json("/events", k * 1_000_000, {"kind": "x", "k": k})
+    rec.close()
+
+
+def test_write_row_gives_the_bytes_of_one_write_per_group(tmp_path):
+    a, b, c = tmp_path / "a.mcap", tmp_path / "b.mcap", tmp_path / "c.mcap"
+    ref = McapRecorder(a, GROUPS, {}, chunk_size_bytes=4096)
+    for k in range(700):
+        ref.write(0, k * 1_000_000, [0.1 * k, -0.0 if k % 7 == 0 else 1e-3 * k])
+        ref.write(1, k * 1_000_000, [1.0 - 1e-7 * k, 24.0])
+        if k % 100 == 3:
+            ref.write_json("/events", k * 1_000_000, {"kind": "x", "k": k})
+    ref.close()
+    _fill_rows(McapRecorder(b, GROUPS, {}, chunk_size_bytes=4096))
+    proc = RecorderProcess(c, GROUPS, {}, chunk_size_bytes=4096)
+    _fill_rows(proc)  # 700 rows: several batches, the last one partial
+    assert proc.messages_written == 1400 + 7
+    assert a.read_bytes() == b.read_bytes() == c.read_bytes()
 
 
 def test_open_recorder_chooses_the_child_process_unless_told(tmp_path, monkeypatch):

@@ -16,12 +16,14 @@ import dataclasses
 import math
 import random
 import struct
+from typing import ClassVar
 
 import pytest
 
 import electrical.system as system_module
 from cosim.errors import StepError
 from cosim.native import joints as native_joints
+from electrical.battery import Battery
 from electrical.system import (
     LIPE_ELECTRICAL_YAML,
     PARTS_DIR,
@@ -356,3 +358,31 @@ def test_non_finite_input_is_rejected_as_before():
         s.u[3] = float("nan")
         with pytest.raises(StepError, match="non-finite input at joint 1"):
             s.step(0.0, 0.001)
+
+
+class _CountingBattery(Battery):
+    __slots__ = ()  # the layout of Battery: the class of a built system's pack can be swapped
+    calls: ClassVar[list[str]] = []
+
+    def step(self, i_A: float, h: float, t_amb_degC: float) -> None:
+        self.calls.append("step")
+        super().step(i_A, h, t_amb_degC)
+
+    def outputs(self):
+        self.calls.append("outputs")
+        return super().outputs()
+
+
+def test_a_battery_subclass_is_stepped_through_its_methods(joint_loops):
+    # the C step calls Battery's C twins directly (electrical_step.c set_battery), but only
+    # for Battery itself: a subclass's overrides run
+    s = ElectricalSystem(LIPE, 2)
+    ref = ElectricalSystem(LIPE, 2)
+    s.battery.__class__ = _CountingBattery
+    _CountingBattery.calls.clear()
+    for k, row in enumerate(gait(50, 2, 60.0, 1.0, seed=3)):
+        s.u[:] = ref.u[:] = row
+        s.step(k * 1e-3, 1e-3)
+        ref.step(k * 1e-3, 1e-3)
+    assert _CountingBattery.calls.count("step") == 50
+    assert bits(s.y) == bits(ref.y)
