@@ -1,11 +1,14 @@
 """Real-time factor of the full co-simulation vs the Exudyn model alone, in one run.
 
-    .venv/bin/python bench/rtf_cosim_vs_exudyn.py [--seconds 20] [--scenario FILE] [--repeats 3]
+    .venv/bin/python bench/rtf_cosim_vs_exudyn.py [--seconds 20] [--scenario FILE] [--repeats 5]
 
 (LIPE and AutoLEE-II scenarios: e.g. --scenario scenarios/autolee2_squat.yaml --seconds 4)
 
 Three runs alternate ``--repeats`` times (the machine's speed drifts by up to ~2x over
-minutes: the pairs show the spread); the best of each gives the ratios:
+minutes: the pairs show the spread).  The headline ratio is the median over the pairs (a
+co-simulation run and the alone run right after it: the same machine state); the best of
+each is given too, but it can pair a run of a fast phase with one of a slow phase
+(2026-12-14: best-of 0.92 where the pairs were 0.69 / 0.78 / 0.92):
 
 1. full co-simulation (Exudyn + electrical + controller FMU + CAN + MCAP recording +
    online checks) of the scenario for ``--seconds`` simulated seconds; its mechanics' steps
@@ -43,6 +46,7 @@ else on the machine while it runs.
 from __future__ import annotations
 
 import argparse
+import statistics
 import tempfile
 import time
 from collections import defaultdict
@@ -120,46 +124,123 @@ def run_autolee2_alone(sc) -> Timing:
     return Timing(t2 - t0, c2 - c0, t2 - t1, c2 - c1)
 
 
+class AloneLoop:
+    """The LIPE rig alone on the scenario's gait (module docstring, runs 2 and 3), stepped
+    in ranges of steps (`steps`), so it can also run interleaved with a co-simulation
+    (`run_interleaved`)."""
+
+    def __init__(self, sc, floor: bool):
+        mech_file = DEVICES[sc.device].mechanics_file
+        self.rig = LipeTreadmillRig(
+            LipeRigParams.from_yaml(mech_file, dummy_mass_kg=sc.body.mass_kg),
+            step_size_s=sc.step_s,
+        )
+        self.floor, self.g, self.h, n = floor, sc.gait, sc.step_s, sc.n_steps
+        p = PdTrajectoryParams(**controller_parameters(sc, self.rig, PdTrajectoryParams.names()))
+        self.p = p
+        if floor:  # PdTrajectory.step's time-only part (walking from t = 0), before the clock
+            gp, h = p.gait, self.h
+            self.ref = [(*hip_reference(k * h, gp), *hip_accel(k * h, gp)) for k in range(n)]
+            self.belt = [self.g.speed_mps * ramp(k * h, self.g.ramp_s) for k in range(n)]
+        else:
+            self.ctrl = PdTrajectory(p)
+
+    def initialize(self) -> None:
+        self.rig.initialize(0.0)
+
+    def steps(self, k0: int, k1: int) -> None:
+        """Steps k0 .. k1 - 1."""
+        rig, h = self.rig, self.h
+        y, u = rig.y, rig.u
+        if self.floor:
+            ref, belt, p = self.ref, self.belt, self.p
+            kp, kd, ff, tmax, tbd = p.kp, p.kd, p.inertia_ff_kgm2, p.tau_max, p.tau_max_backdrive
+            for k in range(k0, k1):
+                ql, qr, qdl, qdr, al, ar = ref[k]
+                q0, q1, w0, w1 = y[0], y[1], y[6], y[7]
+                u[0] = limit_torque(kp * (ql - q0) + kd * (qdl - w0) + ff * al, w0, tmax, tbd)
+                u[1] = limit_torque(kp * (qr - q1) + kd * (qdr - w1) + ff * ar, w1, tmax, tbd)
+                u[2] = belt[k]
+                rig.step(k * h, h)
+        else:
+            ctrl, g = self.ctrl, self.g
+            for k in range(k0, k1):
+                t = k * h
+                tau, _, _, _ = ctrl.step(t, [y[0], y[1]], [y[6], y[7]], [0.0, 0.0], 1)
+                u[0], u[1] = tau[0], tau[1]
+                u[2] = g.speed_mps * ramp(t, g.ramp_s)
+                rig.step(t, h)
+
+    def finish(self) -> list[float]:
+        """The final outputs (the floor's must equal the Python controller's)."""
+        final = list(self.rig.y)
+        self.rig.terminate()
+        return final
+
+
 def run_exudyn_alone(sc, floor: bool) -> tuple[Timing, list[float]]:
-    """The LIPE rig alone on the scenario's gait (module docstring, runs 2 and 3); returns
-    the timing and the final outputs (the floor's must equal the Python controller's)."""
-    mech_file = DEVICES[sc.device].mechanics_file
-    rig = LipeTreadmillRig(
-        LipeRigParams.from_yaml(mech_file, dummy_mass_kg=sc.body.mass_kg), step_size_s=sc.step_s
-    )
-    g = sc.gait
-    p = PdTrajectoryParams(**controller_parameters(sc, rig, PdTrajectoryParams.names()))
-    h, n = sc.step_s, sc.n_steps
-    y, u = rig.y, rig.u
-    if floor:  # PdTrajectory.step's time-only part (walking from t = 0), before the clock
-        gp = p.gait
-        ref = [(*hip_reference(k * h, gp), *hip_accel(k * h, gp)) for k in range(n)]
-        belt = [g.speed_mps * ramp(k * h, g.ramp_s) for k in range(n)]
-        kp, kd, ff, tmax, tbd = p.kp, p.kd, p.inertia_ff_kgm2, p.tau_max, p.tau_max_backdrive
-    else:
-        ctrl = PdTrajectory(p)
+    """An `AloneLoop` run on its own; returns the timing and the final outputs."""
+    loop = AloneLoop(sc, floor)
     t0, c0 = time.perf_counter(), time.thread_time()
-    rig.initialize(0.0)
+    loop.initialize()
     t1, c1 = time.perf_counter(), time.thread_time()
-    if floor:
-        for k in range(n):
-            ql, qr, qdl, qdr, al, ar = ref[k]
-            q0, q1, w0, w1 = y[0], y[1], y[6], y[7]
-            u[0] = limit_torque(kp * (ql - q0) + kd * (qdl - w0) + ff * al, w0, tmax, tbd)
-            u[1] = limit_torque(kp * (qr - q1) + kd * (qdr - w1) + ff * ar, w1, tmax, tbd)
-            u[2] = belt[k]
-            rig.step(k * h, h)
-    else:
-        for k in range(n):
-            t = k * h
-            tau, _, _, _ = ctrl.step(t, [y[0], y[1]], [y[6], y[7]], [0.0, 0.0], 1)
-            u[0], u[1] = tau[0], tau[1]
-            u[2] = g.speed_mps * ramp(t, g.ramp_s)
-            rig.step(t, h)
+    loop.steps(0, sc.n_steps)
     t2, c2 = time.perf_counter(), time.thread_time()
-    final = list(rig.y)
-    rig.terminate()
-    return Timing(t2 - t0, c2 - c0, t2 - t1, c2 - c1), final
+    return Timing(t2 - t0, c2 - c0, t2 - t1, c2 - c1), loop.finish()
+
+
+def run_interleaved(sc, out: Path, chunk: int = 500) -> dict[str, tuple[float, float]]:
+    """The co-simulation's loop and both alone loops in one process, taking turns every
+    ``chunk`` steps (a step hook of the co-simulation runs the alone loops' next chunk), so
+    all three see the same machine state; returns (wall, CPU) seconds per step of each loop.  The
+    co-simulation's time is its loop's minus the alone chunks run inside it (the hook's own
+    call every step, ~0.1 us, stays in it)."""
+    m = Master(sc, out)
+    loops = {"floor": AloneLoop(sc, True), "with Python controller": AloneLoop(sc, False)}
+    for loop in loops.values():
+        loop.initialize()
+    chunks: list[tuple[float, str, float, float]] = []  # start, loop, wall, CPU
+    count = [0]
+    pc, tt = time.perf_counter, time.thread_time
+
+    def hook(_t_next: float) -> None:
+        k = count[0] = count[0] + 1
+        if k % chunk == 0:
+            for name, loop in loops.items():
+                w0, c0 = pc(), tt()
+                loop.steps(k - chunk, k)
+                chunks.append((w0, name, pc() - w0, tt() - c0))
+
+    m.step_hooks.append(hook)
+    marks: list[tuple[float, float]] = []
+    record = m._record
+
+    def marked(rec, t_ns):
+        record(rec, t_ns)
+        marks.append((pc(), tt()))
+
+    m._record = marked
+    res = m.run(progress=False)
+    assert res.status == "completed", res.error
+    done = (count[0] // chunk) * chunk
+    for loop in loops.values():  # the steps after the last full chunk
+        loop.steps(done, sc.n_steps)
+    finals = [loop.finish() for loop in loops.values()]
+    assert finals[0] == finals[1], "the floor's torques differ from the controller's"
+    (w0, c0), (w1, c1) = marks[0], marks[-1]
+    inside = [c for c in chunks if c[0] < w1]  # the last chunk may follow the last mark
+    n = sc.n_steps
+    per_step = {
+        "co-simulation": (
+            (w1 - w0 - sum(c[2] for c in inside)) / n,
+            (c1 - c0 - sum(c[3] for c in inside)) / n,
+        )
+    }
+    for name in loops:  # the chunks run inside the co-simulation's loop
+        mine = [c for c in inside if c[1] == name]
+        steps = chunk * len(mine)
+        per_step[name] = (sum(c[2] for c in mine) / steps, sum(c[3] for c in mine) / steps)
+    return per_step
 
 
 def _timed(fn, key, timers, calls=None):
@@ -221,7 +302,7 @@ def main() -> None:
     )
     ap.add_argument("--seconds", type=float, default=20.0)
     ap.add_argument(
-        "--repeats", type=int, default=3, help="alternating co-sim / alone runs (default 3)"
+        "--repeats", type=int, default=5, help="alternating co-sim / alone runs (default 5)"
     )
     args = ap.parse_args()
     sc = load_scenario(args.scenario).model_copy(update={"duration_s": args.seconds})
@@ -246,9 +327,20 @@ def main() -> None:
         calls: dict[str, int] = defaultdict(int)
         timed = run_cosim(sc, Path(tmp) / "timed.mcap", phases=(timers, calls))
         over = _wrapper_ns()
+        inter = run_interleaved(sc, Path(tmp) / "inter.mcap") if lipe else None
     T, n = sc.duration_s, sc.n_steps
+    if inter is not None:
+        cw, cc = inter["co-simulation"]
+        print(
+            "interleaved in one process, 500 steps each in turn (the headline: the same "
+            "machine state for all), us per step (RTF) / ratio RTF(co-sim) / RTF(alone):"
+        )
+        for k, (w, c) in inter.items():
+            label = "Exudyn alone, " + k if k != "co-simulation" else "full co-simulation"
+            ratio = "" if k == "co-simulation" else f"  ratio {w / cw:.3f} (CPU {c / cc:.3f})"
+            print(f"  {label:38s} {w * 1e6:8.1f} ({1 / (w * 1e3):6.3f}) CPU {c * 1e6:6.1f}{ratio}")
     print(f"scenario {sc.name}, {T:g} s simulated, {n} steps of {sc.step_s * 1e3:g} ms")
-    print(f"best of {args.repeats} alternating runs each, us per step (RTF):")
+    print(f"separate runs, best of {args.repeats} alternating, us per step (RTF):")
     print(f"  {'':38s} {'whole run':>18s} {'loop':>18s} {'loop, CPU':>10s}")
     best = {k: Timing(*(min(getattr(r, f) for r in v) for f in Timing.__dataclass_fields__))
             for k, v in runs.items()}  # fmt: skip
@@ -264,10 +356,13 @@ def main() -> None:
             continue
         b, bc = best[k], best["co-simulation"]
         pairs = sorted(a.loop_wall / c.loop_wall for c, a in zip(co, runs[k], strict=True))
+        cpu_pairs = sorted(a.loop_cpu / c.loop_cpu for c, a in zip(co, runs[k], strict=True))
         print(
-            f"ratio RTF(co-sim) / RTF(alone, {k}): whole run {b.wall / bc.wall:.3f}, loop "
-            f"{b.loop_wall / bc.loop_wall:.3f} (pairs {' '.join(f'{r:.3f}' for r in pairs)}); "
-            f"by CPU time: whole run {b.cpu / bc.cpu:.3f}, loop {b.loop_cpu / bc.loop_cpu:.3f}"
+            f"ratio RTF(co-sim) / RTF(alone, {k}): loop, median of the pairs "
+            f"{statistics.median(pairs):.3f} (by CPU time {statistics.median(cpu_pairs):.3f}; "
+            f"pairs {' '.join(f'{r:.3f}' for r in pairs)}); best of each: whole run "
+            f"{b.wall / bc.wall:.3f}, loop {b.loop_wall / bc.loop_wall:.3f}, by CPU time: whole "
+            f"run {b.cpu / bc.cpu:.3f}, loop {b.loop_cpu / bc.loop_cpu:.3f}"
         )
     print(
         f"co-simulation loop minus its mechanics (the rest of the chain, uninstrumented): best "

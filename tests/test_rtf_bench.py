@@ -40,3 +40,13 @@ def test_cosim_loop_timing_brackets_the_steps(tmp_path):
     mech = {"mechanics only": 0}
     t = rtf.run_cosim(sc, tmp_path / "x.mcap", mech)
     assert 0.0 < mech["mechanics only"] / 1e9 < t.loop_wall < t.wall
+
+
+def test_interleaved_loops_take_turns_and_keep_the_same_gait(tmp_path):
+    # 1.2 s in chunks of 500 steps: two chunks inside the co-simulation's loop, the rest
+    # after it; run_interleaved asserts that the floor and the controller end in the same state
+    sc = _scenario(1.2)
+    per_step = rtf.run_interleaved(sc, tmp_path / "x.mcap", chunk=500)
+    assert set(per_step) == {"co-simulation", "floor", "with Python controller"}
+    for wall, cpu in per_step.values():
+        assert 0.0 < wall < 0.1 and 0.0 < cpu < 0.1  # seconds per 1 ms step

@@ -8,7 +8,7 @@
  *   step(sys, t, h) -> bool   (after the step's step-length test)
  *       True: done (actuators, sink powers, chopper power, then ``tail`` below: the pack
  *       current, the bookkeeping of the sinks, the battery step, the joints' slow states,
- *       the outputs).  False: the Python statements must run (the pack cannot supply the
+ *       the outputs, written into the list ``y`` item by item).  False: the Python statements must run (the pack cannot supply the
  *       power -- brown-out or error --, the chopper switches on, a non-finite input, or an
  *       object is not what the hot path expects); what was written by then the Python
  *       statements write again the same way.
@@ -101,28 +101,57 @@ static PyObject *set_battery(PyObject *mod, PyObject *const *args, Py_ssize_t na
     Py_RETURN_NONE;
 }
 
-static PyObject *tail(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+/* y[ks] = the n values (new references, stolen: each is released here), for a list y and
+ * a slice ks of length n straight into its items, else through the slice assignment */
+static int set_scalars(PyObject *y, PyObject *ks, PyObject **v, Py_ssize_t n)
 {
-    (void)mod;
-    if (nargs != 5) {
-        PyErr_SetString(PyExc_TypeError, "tail(sys, p_bus, p_chop, t, h)");
-        return NULL;
-    }
-    PyObject *sys = args[0], *bat = NULL, *ps = NULL, *es = NULL, *params = NULL, *r = NULL;
-    PyObject *native = NULL, *win = NULL, *y = NULL, *ks = NULL, *out = NULL, *bp = NULL;
-    PyObject *tmp = NULL;
-    int ok = 1;
-    const double p_bus = PyFloat_AsDouble(args[1]), p_chop = PyFloat_AsDouble(args[2]);
-    const double h = PyFloat_AsDouble(args[4]);
-    if (PyErr_Occurred()) return NULL;
-    if ((bat = aget(sys, &A_battery)) == NULL || (ps = aget(sys, &A__p)) == NULL ||
-        (es = aget(sys, &A__e)) == NULL || (native = aget(sys, &A__native)) == NULL ||
-        (win = aget(sys, &A__win)) == NULL)
+    Py_ssize_t start, stop, step;
+    int r = -1;
+    for (Py_ssize_t k = 0; k < n; k++)
+        if (v[k] == NULL) goto done;
+    if (PyList_CheckExact(y) && PySlice_Check(ks) && PySlice_Unpack(ks, &start, &stop, &step) == 0 &&
+        step == 1 && PySlice_AdjustIndices(PyList_GET_SIZE(y), &start, &stop, step) == n) {
+        for (Py_ssize_t k = 0; k < n; k++) {
+            PyObject *old = PyList_GET_ITEM(y, start + k);
+            PyList_SET_ITEM(y, start + k, v[k]);
+            v[k] = NULL;
+            Py_DECREF(old);
+        }
+        r = 0;
         goto done;
+    }
+    if (PyErr_Occurred()) goto done;
+    PyObject *t = PyTuple_New(n);
+    if (t == NULL) goto done;
+    for (Py_ssize_t k = 0; k < n; k++) {
+        PyTuple_SET_ITEM(t, k, v[k]);
+        v[k] = NULL;
+    }
+    r = PyObject_SetItem(y, ks, t);
+    Py_DECREF(t);
+done:
+    for (Py_ssize_t k = 0; k < n; k++) Py_XDECREF(v[k]);
+    return r;
+}
+
+/* the rest of ElectricalSystem.step after the actuators and the chopper's power (`step`
+ * below passes what it has read: the pack, the sink powers dict and its values pv, the
+ * parameters, the joints' C object): the pack current, the bookkeeping of the sinks, the
+ * battery step, the joints' slow states, the outputs.  Py_True: done; Py_False: the Python
+ * statements must run (nothing written yet); NULL: an error.  Borrowed result. */
+static PyObject *tail(PyObject *sys, PyObject *bat, PyObject *ps, double *pv, PyObject *params,
+                      PyObject *native, double p_bus, double p_chop, PyObject *t_obj,
+                      PyObject *h_obj)
+{
+    PyObject *es = NULL, *r = NULL, *win = NULL, *y = NULL, *ks = NULL, *out = NULL;
+    PyObject *bp = NULL, *tmp = NULL;
+    int ok = 1;
+    const double h = PyFloat_AsDouble(h_obj);
+    if (h == -1.0 && PyErr_Occurred()) return NULL;
+    if ((es = aget(sys, &A__e)) == NULL || (win = aget(sys, &A__win)) == NULL) goto done;
     const int chopping = atruth(sys, &A__chopping);
     if (chopping < 0) goto done;
-    if (!PyDict_CheckExact(ps) || !PyDict_CheckExact(es) || native == Py_None ||
-        (p_chop > 0.0 && !chopping)) { /* a chopper event, or the Python joint updates */
+    if (!PyDict_CheckExact(es) || (p_chop > 0.0 && !chopping)) { /* a chopper event */
         r = Py_False;
         goto done;
     }
@@ -142,15 +171,11 @@ static PyObject *tail(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
         }
         i_b = 2.0 * pw / (e_v + sqrt(disc));
     }
-    double pv[N_K];
-    for (int k = 0; k < N_K; k++)
-        if (k != K_CHOP && k != K_BATT && dget(ps, k, &pv[k]) < 0) goto done;
     double ev[N_K];
     for (int k = 0; k < N_K; k++)
         if (dget(es, k, &ev[k]) < 0) goto done;
     const double e_c = aget_d(sys, &A__e_c, &ok), e_batt = aget_d(sys, &A__e_batt, &ok);
     if (!ok) goto done;
-    if ((params = aget(sys, &A_params)) == NULL) goto done;
     const double t_amb = aget_d(params, &A_ambient_degC, &ok);
     const double f_skin = aget_d(params, &A_skin_temperature_fraction, &ok);
     if (!ok) goto done;
@@ -177,7 +202,7 @@ static PyObject *tail(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
     if (aset_d(sys, &A__e_c, (e - e_batt) - de) < 0 || aset_d(sys, &A__e_batt, e) < 0) goto done;
     PyObject *a3[4] = {NULL, NULL, NULL, NULL}; /* a3[0]: for bat_call */
     if ((a3[1] = PyFloat_FromDouble(i_b)) == NULL) goto done;
-    a3[2] = args[4];
+    a3[2] = h_obj;
     if ((a3[3] = PyFloat_FromDouble(t_amb)) == NULL) {
         Py_DECREF(a3[1]);
         goto done;
@@ -187,7 +212,7 @@ static PyObject *tail(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
     Py_DECREF(a3[3]);
     if (tmp == NULL) goto done;
     Py_CLEAR(tmp);
-    PyObject *a4[4] = {args[3], NULL, NULL, NULL};
+    PyObject *a4[4] = {t_obj, NULL, NULL, NULL};
     a4[1] = PyFloat_FromDouble(v_bus);
     a4[2] = PyFloat_FromDouble(t_amb);
     a4[3] = PyFloat_FromDouble(f_skin);
@@ -202,20 +227,21 @@ static PyObject *tail(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
         PyErr_SetString(PyExc_TypeError, "tail: battery outputs");
         goto done;
     }
-    PyObject *o = out; /* soc, soe, ocv, cutoff, t_batt, e_rc */
-    tmp = Py_BuildValue(
-        "(dddOOOdd" "OOdddddddd" "ddddddddd" "O)", v_bus, v_bus / ns, i_b,
-        PyTuple_GET_ITEM(o, 0), PyTuple_GET_ITEM(o, 1), PyTuple_GET_ITEM(o, 2), v_bus * i_b, e,
-        PyTuple_GET_ITEM(o, 3), PyTuple_GET_ITEM(o, 4), pv[K_CU], pv[K_FR], pv[K_DRIVE],
-        pv[K_GEAR], p_chop, pv[K_COMP], p_loss_batt, pv[K_BASE], ev[K_BATT], ev[K_BASE],
-        ev[K_DRIVE], ev[K_CHOP], ev[K_CU], ev[K_FR], ev[K_GEAR], ev[K_COMP], ev[K_MECH],
-        PyTuple_GET_ITEM(o, 5));
-    if (tmp == NULL) goto done;
     if ((y = aget(sys, &A_y)) == NULL || (ks = aget(sys, &A__k_scalars)) == NULL) goto done;
-    if (PyObject_SetItem(y, ks, tmp) < 0) goto done; /* y[self._k_scalars] = (...) */
-    Py_CLEAR(tmp);
+    /* y[self._k_scalars] = (...): soc, soe, ocv, cutoff, t_batt, e_rc from the pack's outputs */
+#define O(k) Py_NewRef(PyTuple_GET_ITEM(out, k))
+#define F(x) PyFloat_FromDouble(x)
+    PyObject *v[] = {F(v_bus),       F(v_bus / ns),  F(i_b),         O(0),          O(1),
+                     O(2),           F(v_bus * i_b), F(e),           O(3),          O(4),
+                     F(pv[K_CU]),    F(pv[K_FR]),    F(pv[K_DRIVE]), F(pv[K_GEAR]), F(p_chop),
+                     F(pv[K_COMP]),  F(p_loss_batt), F(pv[K_BASE]),  F(ev[K_BATT]), F(ev[K_BASE]),
+                     F(ev[K_DRIVE]), F(ev[K_CHOP]),  F(ev[K_CU]),    F(ev[K_FR]),   F(ev[K_GEAR]),
+                     F(ev[K_COMP]),  F(ev[K_MECH]),  O(5)};
+#undef O
+#undef F
+    if (set_scalars(y, ks, v, sizeof v / sizeof v[0]) < 0) goto done;
     if (win != Py_None) {
-        PyObject *a2[3] = {sys, NULL, args[4]};
+        PyObject *a2[3] = {sys, NULL, h_obj};
         if ((a2[1] = PyFloat_FromDouble(i_b)) == NULL) goto done;
         tmp = call(win, &A_add, a2, 3);
         Py_DECREF(a2[1]);
@@ -224,12 +250,7 @@ static PyObject *tail(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
     }
     r = Py_True;
 done:
-    Py_XINCREF(r);
-    Py_XDECREF(bat);
-    Py_XDECREF(ps);
     Py_XDECREF(es);
-    Py_XDECREF(params);
-    Py_XDECREF(native);
     Py_XDECREF(win);
     Py_XDECREF(y);
     Py_XDECREF(ks);
@@ -246,12 +267,13 @@ done:
  * decline a non-finite input, or the tail declines). */
 static PyObject *step(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
 {
+    (void)mod;
     if (nargs != 3) {
         PyErr_SetString(PyExc_TypeError, "step(sys, t, h)");
         return NULL;
     }
     PyObject *sys = args[0], *bat = NULL, *native = NULL, *u = NULL, *vb = NULL, *r = NULL;
-    PyObject *ps = NULL, *params = NULL, *bp = NULL, *res = NULL, *pb = NULL, *pc = NULL;
+    PyObject *ps = NULL, *params = NULL, *bp = NULL, *res = NULL;
     int ok = 1;
     if ((bat = aget(sys, &A_battery)) == NULL || (native = aget(sys, &A__native)) == NULL)
         goto done;
@@ -286,6 +308,9 @@ static PyObject *step(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
         dset(ps, K_COMP, 0.0) < 0 || dset(ps, K_CU, q[3]) < 0 || dset(ps, K_FR, q[4]) < 0 ||
         dset(ps, K_MECH, q[5]) < 0)
         goto done;
+    double pv[N_K] = {0.0}; /* the sink powers as written (tail reads them here, not back) */
+    pv[K_BASE] = base, pv[K_DRIVE] = q[1], pv[K_GEAR] = q[2], pv[K_COMP] = 0.0;
+    pv[K_CU] = q[3], pv[K_FR] = q[4], pv[K_MECH] = q[5];
     const double p_bus = q[0];
     double p_chop = 0.0;
     if (p_bus < 0.0) { /* _chopper: regeneration beyond the pack's charge limit */
@@ -304,11 +329,7 @@ static PyObject *step(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
         const double x = -p_bus - pmax;
         p_chop = x > 0.0 ? x : 0.0; /* max(0.0, x): 0.0 unless x is larger, as max() */
     }
-    if ((pb = PyFloat_FromDouble(p_bus)) == NULL || (pc = PyFloat_FromDouble(p_chop)) == NULL)
-        goto done;
-    PyObject *ta[5] = {sys, pb, pc, args[1], args[2]};
-    res = tail(mod, ta, 5); /* a new reference */
-    Py_XDECREF(res);        /* borrowed from here on, as the other results below */
+    res = tail(sys, bat, ps, pv, params, native, p_bus, p_chop, args[1], args[2]); /* borrowed */
 done:
     Py_XINCREF(res);
     Py_XDECREF(bat);
@@ -319,8 +340,6 @@ done:
     Py_XDECREF(ps);
     Py_XDECREF(params);
     Py_XDECREF(bp);
-    Py_XDECREF(pb);
-    Py_XDECREF(pc);
     return res;
 }
 
