@@ -386,7 +386,7 @@ static PyObject *batch_send(Batch *self, PyObject *const *args, Py_ssize_t nargs
         PyErr_SetString(PyExc_TypeError, "send(msg, t_ns)");
         return NULL;
     }
-    t = PyLong_AsLongLong(args[1]);
+    t = as_ll(args[1]);
     if (t == -1 && PyErr_Occurred()) PyErr_Clear();
     else if (t >= self->now) {
         off = PyLong_FromLongLong(t - self->now);
@@ -753,8 +753,8 @@ static PyObject *schedule(PyObject *mod, PyObject *const *args, Py_ssize_t nargs
         return NULL;
     }
     PyObject *key = args[0];
-    const long long limit = PyLong_AsLongLong(args[1]), bit_ns = PyLong_AsLongLong(args[2]);
-    const long long rate = PyLong_AsLongLong(args[3]), drate = PyLong_AsLongLong(args[4]);
+    const long long limit = as_ll(args[1]), bit_ns = as_ll(args[2]);
+    const long long rate = as_ll(args[3]), drate = as_ll(args[4]);
     if (PyErr_Occurred()) return NULL;
     const Py_ssize_t n3 = PyList_GET_SIZE(key), n = n3 / 3;
     if (n3 % 3 || n == 0 || n > 4096 || rate <= 0 || drate <= 0) Py_RETURN_NONE;
@@ -769,15 +769,15 @@ static PyObject *schedule(PyObject *mod, PyObject *const *args, Py_ssize_t nargs
     PyObject *res = NULL;
     for (Py_ssize_t i = 0; i < n; i++) {
         PyObject *b = PyList_GET_ITEM(key, 3 * i + 2);
-        t[i] = PyLong_AsLongLong(PyList_GET_ITEM(key, 3 * i));
+        t[i] = as_ll(PyList_GET_ITEM(key, 3 * i));
         k[i] = PyLong_AsUnsignedLongLong(PyList_GET_ITEM(key, 3 * i + 1));
         if (PyTuple_Check(b) && PyTuple_GET_SIZE(b) == 2) { /* CAN FD: nominal, data */
-            const long long nb = PyLong_AsLongLong(PyTuple_GET_ITEM(b, 0));
-            const long long db = PyLong_AsLongLong(PyTuple_GET_ITEM(b, 1));
+            const long long nb = as_ll(PyTuple_GET_ITEM(b, 0));
+            const long long db = as_ll(PyTuple_GET_ITEM(b, 1));
             bits[i] = nb + db;
             d[i] = dur_ns(nb, bit_ns, rate) + dur_ns(db, 0, drate);
         } else {
-            bits[i] = PyLong_AsLongLong(b);
+            bits[i] = as_ll(b);
             d[i] = dur_ns(bits[i], bit_ns, rate);
         }
         if (PyErr_Occurred()) goto out;
@@ -921,7 +921,7 @@ static PyObject *apply(PyObject *bus, PyObject *t_obj, long long now, PyObject *
     if ((name = aget(bus, &A_name)) == NULL) goto done;
     for (Py_ssize_t j = 0; j < nb; j++) {
         PyObject *m = PyList_GET_ITEM(out, j), *ts, *ch;
-        const long long end = now + PyLong_AsLongLong(PyTuple_GET_ITEM(ends, j));
+        const long long end = now + as_ll(PyTuple_GET_ITEM(ends, j));
         PyObject *e = PyLong_FromLongLong(end);
         if (e == NULL) goto done;
         PyList_SET_ITEM(out_ns, j, e);
@@ -1034,7 +1034,7 @@ static PyObject *replay(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
     PyObject *bus = args[0], *msgs = NULL, *key = NULL, *v = NULL, *pk = NULL, *patterns = NULL;
     PyObject *p = NULL, *order = NULL, *ends = NULL, *result = NULL;
     int ok = 1;
-    const long long t = PyLong_AsLongLong(args[1]);
+    const long long t = as_ll(args[1]);
     if (t == -1 && PyErr_Occurred()) return NULL;
     const long long now = aget_ll(bus, &A__now_ns, &ok);
     if (!ok) return NULL;
@@ -1324,7 +1324,7 @@ static PyObject *drive_feedback(PyObject *mod, PyObject *const *args, Py_ssize_t
     }
     PyObject *node = args[1], *v = NULL, *idx = NULL, *fb = NULL, *st = NULL, *data = NULL;
     PyObject *ts = NULL, *r = NULL;
-    const long long t = PyLong_AsLongLong(args[6]);
+    const long long t = as_ll(args[6]);
     if (t == -1 && PyErr_Occurred()) return NULL;
     if (drive_check_timeout(node, t) < 0) return NULL;
     const int en = atruth(node, &A_enabled), fa = atruth(node, &A_fault),
@@ -1419,7 +1419,7 @@ static PyObject *drive_command_in(PyObject *mod, PyObject *const *args, Py_ssize
     Py_CLEAR(x);
     if ((x = PyObject_GetItem(v, PyTuple_GET_ITEM(idx, 2))) == NULL) goto done;
     if ((cnt = PyNumber_Long(x)) == NULL) goto done;
-    const long long counter = PyLong_AsLongLong(cnt);
+    const long long counter = as_ll(cnt);
     const long long last = aget_ll(node, &A_last_counter, &ok);
     if ((counter == -1 && PyErr_Occurred()) || !ok) goto done;
     if (last >= 0 && counter != ((last + 1) & 15) && aadd_ll(node, &A_counter_errors, 1) < 0)
@@ -1558,7 +1558,7 @@ static PyObject *ctrl_commands(PyObject *mod, PyObject *const *args, Py_ssize_t 
             if (PyObject_SetItem(v, PyTuple_GET_ITEM(ix, 0), tau) == 0 &&
                 PyObject_SetItem(v, PyTuple_GET_ITEM(ix, 1), en) == 0 &&
                 (c = PyObject_GetItem(counters, pi)) != NULL) {
-                const long long cv = PyLong_AsLongLong(c);
+                const long long cv = as_ll(c);
                 if (!(cv == -1 && PyErr_Occurred()) &&
                     PyObject_SetItem(v, PyTuple_GET_ITEM(ix, 2), c) == 0 &&
                     (c1 = PyLong_FromLongLong((cv + 1) & 15)) != NULL)
@@ -1672,7 +1672,7 @@ static PyObject *drive_setpoints(PyObject *mod, PyObject *const *args, Py_ssize_
     PyObject *drives = PySequence_Fast(args[0], "drive_setpoints: drives");
     if (drives == NULL) return NULL;
     PyObject *prev = args[2], *eu = args[3], *changed = PyList_New(0);
-    const long long t = PyLong_AsLongLong(args[1]);
+    const long long t = as_ll(args[1]);
     const Py_ssize_t off = PyLong_AsSsize_t(args[4]), n = PySequence_Fast_GET_SIZE(drives);
     if (changed == NULL || PyErr_Occurred()) goto fail;
     if (PyList_GET_SIZE(prev) < n || off < 0 || off + n > PyList_GET_SIZE(eu)) {

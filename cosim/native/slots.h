@@ -59,6 +59,18 @@ static inline int aset(PyObject *o, Attr *a, PyObject *v)
     return PyObject_SetAttr(o, a->name, v);
 }
 
+/* PyLong_AsLongLong: the same result and errors; on LP64 through PyLong_AsLong, whose loop
+ * over the digits is several times cheaper than the byte-array conversion PyLong_AsLongLong
+ * (CPython 3.11) takes for every int of two or more digits -- a time in ns is >= 2^30 */
+static inline long long as_ll(PyObject *v)
+{
+#if SIZEOF_LONG == 8
+    return PyLong_AsLong(v);
+#else
+    return PyLong_AsLongLong(v);
+#endif
+}
+
 static inline long long aget_ll(PyObject *o, Attr *a, int *ok)
 {
     PyObject *v = aget(o, a);
@@ -67,7 +79,7 @@ static inline long long aget_ll(PyObject *o, Attr *a, int *ok)
         *ok = 0;
         return -1;
     }
-    r = PyLong_AsLongLong(v);
+    r = as_ll(v);
     Py_DECREF(v);
     if (r == -1 && PyErr_Occurred()) *ok = 0;
     return r;
