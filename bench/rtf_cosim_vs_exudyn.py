@@ -4,11 +4,16 @@
 
 (LIPE and AutoLEE-II scenarios: e.g. --scenario scenarios/autolee2_squat.yaml --seconds 4)
 
-Three runs alternate ``--repeats`` times (the machine's speed drifts by up to ~2x over
-minutes: the pairs show the spread).  The headline ratio is the median over the pairs (a
-co-simulation run and the alone run right after it: the same machine state); the best of
-each is given too, but it can pair a run of a fast phase with one of a slow phase
-(2026-12-14: best-of 0.92 where the pairs were 0.69 / 0.78 / 0.92):
+The headline (LIPE): the co-simulation's loop and both alone loops (2. and 3. below) in one
+process, taking turns every 500 steps (`run_interleaved`: a step hook of the co-simulation
+runs the alone loops' next chunk), so all three see the same machine state.  This
+virtual machine's speed changes by up to ~2x within a minute (2026-12-14: the floor's loop
+at 71-151 us per step between runs), so ratios of separate runs scatter (pairs of adjacent
+runs 0.56-0.84 in one bench run) while the interleaved ratio held 0.74-0.76 through those
+states.  Then three separate runs alternate ``--repeats`` times, for the whole-run timings
+(initialization included) and the spread: the median of the pairs (a co-simulation run and
+the alone run right after it) and the best of each (which can pair a run of a fast phase
+with one of a slow phase):
 
 1. full co-simulation (Exudyn + electrical + controller FMU + CAN + MCAP recording +
    online checks) of the scenario for ``--seconds`` simulated seconds; its mechanics' steps
