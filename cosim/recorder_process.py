@@ -6,7 +6,9 @@ and ~100 us at full rate.  A recorder is an observer (libcosim's split): nothing
 simulation waits for it, so :class:`RecorderProcess` forwards the calls of
 :class:`cosim.recorder.McapRecorder` -- same methods, same file, byte for byte -- in batches
 through a pipe to a forked child process, which runs the real recorder on the other core.
-The master's part is the sample's values and one pickle per batch (~1 us per step).
+The master's part is the sample's values -- one row of doubles for all groups
+(``write_row``), which the pipe carries as bytes -- and one pickle per batch (~1 us per step
+at 100 Hz).
 
 Nothing is lost when the master fails: ``close()`` (the master always calls it, also after
 errors and Ctrl-C) sends what is left and waits for the child to finish the file; if the
@@ -34,7 +36,9 @@ from pathlib import Path
 
 from cosim.recorder import McapRecorder, SignalGroup, frame_rows
 
-BATCH_OPS = 256  # calls per pipe message (one pickle): ~85 records of the LIPE groups
+# MCAP messages per pipe message (one pickle): ~43 recorded samples of the LIPE groups (one
+# write_row is a message per group) -- what a killed master process loses at most
+BATCH_MESSAGES = 256
 CLOSE_TIMEOUT_S = 600.0  # the child finishes the file (last chunk, summary section)
 _WRITE, _FRAMES, _JSON, _META, _ROW = range(5)
 
@@ -87,6 +91,7 @@ def _serve(conn, parent_end, path, groups, metadata, chunk_size_bytes) -> None:
         return
     conn.send(None)  # ready
     error = None
+    width = sum(len(g.fields) for g in groups)  # of a write_row row
     try:
         while True:
             try:
@@ -96,7 +101,7 @@ def _serve(conn, parent_end, path, groups, metadata, chunk_size_bytes) -> None:
             if batch is None:
                 break
             batch, rows = batch  # rows: the batch's write_row values, row after row
-            width, r = sum(len(g.fields) for g in groups), 0
+            r = 0
             for op in batch:
                 kind = op[0]
                 if kind == _ROW:
@@ -137,6 +142,7 @@ class RecorderProcess:
         self.messages_written = 0
         self._ops: list[tuple] = []
         self._rows = array("d")  # the values of the batch's write_row calls, concatenated
+        self._batch_messages = 0
         self._closed = False
         ctx = multiprocessing.get_context("fork")
         self._conn, child = ctx.Pipe()
@@ -164,10 +170,10 @@ class RecorderProcess:
             return f"the recorder process ended (exit code {self._proc.exitcode})"
 
     def _add(self, op: tuple, messages: int) -> None:
-        ops = self._ops
-        ops.append(op)
+        self._ops.append(op)
         self.messages_written += messages
-        if len(ops) >= BATCH_OPS:
+        self._batch_messages += messages
+        if self._batch_messages >= BATCH_MESSAGES:
             self._flush()
 
     def write(self, group_index: int, t_ns: int, values: list[float]) -> None:
@@ -194,6 +200,7 @@ class RecorderProcess:
     def _flush(self) -> None:
         ops, self._ops = self._ops, []
         rows, self._rows = self._rows, array("d")
+        self._batch_messages = 0
         if self._conn.poll():  # the child stopped early and said why
             raise RecordingError(f"recording to {self.path} failed: {self._reply()}")
         try:

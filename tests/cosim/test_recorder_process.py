@@ -13,7 +13,7 @@ import pytest
 
 from cosim import recorder_process
 from cosim.recorder import McapRecorder, SignalGroup
-from cosim.recorder_process import BATCH_OPS, RecorderProcess, RecordingError, open_recorder
+from cosim.recorder_process import BATCH_MESSAGES, RecorderProcess, RecordingError, open_recorder
 from cosim.results import read_run
 from cosim.scenario import PROJECT_ROOT
 
@@ -94,9 +94,9 @@ def test_a_failing_child_stops_the_writer_with_its_message(tmp_path, monkeypatch
     rec = RecorderProcess(tmp_path / "e.mcap", GROUPS, {})
     rec.write(5, 0, [1.0, 2.0])  # no group 5: the child's recorder raises IndexError
     with pytest.raises(RecordingError, match="IndexError"):
-        for k in range(10 * BATCH_OPS):
+        for k in range(10 * BATCH_MESSAGES):
             rec.write(0, k, [1.0, 2.0])
-            time.sleep(0) if k % BATCH_OPS else time.sleep(0.05)
+            time.sleep(0) if k % BATCH_MESSAGES else time.sleep(0.05)
     with pytest.raises(RecordingError):
         rec.close()
     assert read_run(tmp_path / "e.mcap").complete  # the child still closed its file
@@ -111,9 +111,9 @@ def test_killed_master_leaves_a_complete_file(tmp_path):
         import os, signal
         from pathlib import Path
         from cosim.recorder import SignalGroup
-        from cosim.recorder_process import BATCH_OPS, RecorderProcess
+        from cosim.recorder_process import BATCH_MESSAGES, RecorderProcess
         rec = RecorderProcess(Path({str(out)!r}), [SignalGroup("joints", ("q",), ("rad",))], {{}})
-        for k in range(3 * BATCH_OPS + 7):
+        for k in range(3 * BATCH_MESSAGES + 7):
             rec.write(0, k * 1000, [float(k)])
         os.kill(os.getpid(), signal.SIGKILL)
         """
@@ -128,7 +128,7 @@ def test_killed_master_leaves_a_complete_file(tmp_path):
         time.sleep(0.05)
     assert run.complete
     q = run.topics["joints"].column("q")
-    assert list(q) == [float(k) for k in range(3 * BATCH_OPS)]  # the batches sent
+    assert list(q) == [float(k) for k in range(3 * BATCH_MESSAGES)]  # the batches sent
 
 
 def test_master_run_records_through_the_child_process(tmp_path, mock_rig, monkeypatch):
