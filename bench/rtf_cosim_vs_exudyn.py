@@ -4,8 +4,8 @@
 
 (LIPE and AutoLEE-II scenarios: e.g. --scenario scenarios/autolee2_squat.yaml --seconds 4)
 
-The headline (LIPE): the co-simulation's loop and both alone loops (2. and 3. below) in one
-process, taking turns every 500 steps (`run_interleaved`: a step hook of the co-simulation
+The headline: the co-simulation's loop and the alone loops (2. and 3. below; AutoLEE-II: 3.)
+in one process, taking turns every 500 steps (`run_interleaved`: a step hook of the co-simulation
 runs the alone loops' next chunk), so all three see the same machine state.  This
 virtual machine's speed changes by up to ~2x within a minute (2026-12-14: the floor's loop
 at 71-151 us per step between runs), so ratios of separate runs scatter (pairs of adjacent
@@ -108,24 +108,45 @@ def run_cosim(sc, out: Path, mech: dict | None = None, phases: tuple | None = No
     return Timing(wall, cpu, w1 - w0, cl1 - cl0)
 
 
-def run_autolee2_alone(sc) -> Timing:
-    from controller.zmp_com import ZmpCom, ZmpComParams
+class AutoleeLoop:
+    """The AutoLEE-II model alone with ideal joint torques from the zmp_com Python reference
+    (module docstring, run 3), stepped in ranges like `AloneLoop`."""
 
-    dev = DEVICES[sc.device]
-    mech = dev.build(sc, dev, sc.step_s)
-    params = controller_parameters(sc, mech, ZmpComParams.names())
-    ctrl = ZmpCom(ZmpComParams(**params))
-    h, y, u, mode = sc.step_s, mech.y, mech.u, sc.controller.mode
+    def __init__(self, sc):
+        from controller.zmp_com import ZmpCom, ZmpComParams
+
+        dev = DEVICES[sc.device]
+        self.mech = dev.build(sc, dev, sc.step_s)
+        params = controller_parameters(sc, self.mech, ZmpComParams.names())
+        self.ctrl = ZmpCom(ZmpComParams(**params))
+        self.h, self.mode = sc.step_s, sc.controller.mode
+
+    def initialize(self) -> None:
+        self.mech.initialize(0.0)
+
+    def steps(self, k0: int, k1: int) -> None:
+        mech, ctrl, h, mode = self.mech, self.ctrl, self.h, self.mode
+        y, u = mech.y, mech.u
+        for k in range(k0, k1):
+            t = k * h
+            out = ctrl.step(t, y[:12], y[12:24], None, y[30], y[31], mode, y[24:26] + y[48:52])
+            u[:12] = out.tau_cmd
+            mech.step(t, h)
+
+    def finish(self) -> list[float]:
+        final = list(self.mech.y)
+        self.mech.terminate()
+        return final
+
+
+def run_autolee2_alone(sc) -> Timing:
+    loop = AutoleeLoop(sc)
     t0, c0 = time.perf_counter(), time.thread_time()
-    mech.initialize(0.0)
+    loop.initialize()
     t1, c1 = time.perf_counter(), time.thread_time()
-    for k in range(sc.n_steps):
-        t = k * h
-        out = ctrl.step(t, y[:12], y[12:24], None, y[30], y[31], mode, y[24:26] + y[48:52])
-        u[:12] = out.tau_cmd
-        mech.step(t, h)
+    loop.steps(0, sc.n_steps)
     t2, c2 = time.perf_counter(), time.thread_time()
-    mech.terminate()
+    loop.finish()
     return Timing(t2 - t0, c2 - c0, t2 - t1, c2 - c1)
 
 
@@ -201,7 +222,10 @@ def run_interleaved(sc, out: Path, chunk: int = 500) -> dict[str, tuple[float, f
     co-simulation's time is its loop's minus the alone chunks run inside it (the hook's own
     call every step, ~0.1 us, stays in it)."""
     m = Master(sc, out)
-    loops = {"floor": AloneLoop(sc, True), "with Python controller": AloneLoop(sc, False)}
+    if sc.device == "autolee2":
+        loops = {"with Python controller": AutoleeLoop(sc)}
+    else:
+        loops = {"floor": AloneLoop(sc, True), "with Python controller": AloneLoop(sc, False)}
     for loop in loops.values():
         loop.initialize()
     chunks: list[tuple[float, str, float, float]] = []  # start, loop, wall, CPU
@@ -230,8 +254,11 @@ def run_interleaved(sc, out: Path, chunk: int = 500) -> dict[str, tuple[float, f
     done = (count[0] // chunk) * chunk
     for loop in loops.values():  # the steps after the last full chunk
         loop.steps(done, sc.n_steps)
-    finals = [loop.finish() for loop in loops.values()]
-    assert finals[0] == finals[1], "the floor's torques differ from the controller's"
+    finals = {name: loop.finish() for name, loop in loops.items()}
+    if "floor" in finals:
+        assert finals["floor"] == finals["with Python controller"], (
+            "the floor's torques differ from the controller's"
+        )
     (w0, c0), (w1, c1) = marks[0], marks[-1]
     inside = [c for c in chunks if c[0] < w1]  # the last chunk may follow the last mark
     n = sc.n_steps
@@ -332,18 +359,18 @@ def main() -> None:
         calls: dict[str, int] = defaultdict(int)
         timed = run_cosim(sc, Path(tmp) / "timed.mcap", phases=(timers, calls))
         over = _wrapper_ns()
-        inter = run_interleaved(sc, Path(tmp) / "inter.mcap") if lipe else None
+        inter = run_interleaved(sc, Path(tmp) / "inter.mcap")
     T, n = sc.duration_s, sc.n_steps
-    if inter is not None:
-        cw, cc = inter["co-simulation"]
-        print(
-            "interleaved in one process, 500 steps each in turn (the headline: the same "
-            "machine state for all), us per step (RTF) / ratio RTF(co-sim) / RTF(alone):"
-        )
-        for k, (w, c) in inter.items():
-            label = "Exudyn alone, " + k if k != "co-simulation" else "full co-simulation"
-            ratio = "" if k == "co-simulation" else f"  ratio {w / cw:.3f} (CPU {c / cc:.3f})"
-            print(f"  {label:38s} {w * 1e6:8.1f} ({1 / (w * 1e3):6.3f}) CPU {c * 1e6:6.1f}{ratio}")
+    # the headline first
+    cw, cc = inter["co-simulation"]
+    print(
+        "interleaved in one process, 500 steps each in turn (the headline: the same "
+        "machine state for all), us per step (RTF) / ratio RTF(co-sim) / RTF(alone):"
+    )
+    for k, (w, c) in inter.items():
+        label = "Exudyn alone, " + k if k != "co-simulation" else "full co-simulation"
+        ratio = "" if k == "co-simulation" else f"  ratio {w / cw:.3f} (CPU {c / cc:.3f})"
+        print(f"  {label:38s} {w * 1e6:8.1f} ({1 / (w * 1e3):6.3f}) CPU {c * 1e6:6.1f}{ratio}")
     print(f"scenario {sc.name}, {T:g} s simulated, {n} steps of {sc.step_s * 1e3:g} ms")
     print(f"separate runs, best of {args.repeats} alternating, us per step (RTF):")
     print(f"  {'':38s} {'whole run':>18s} {'loop':>18s} {'loop, CPU':>10s}")

@@ -1,7 +1,8 @@
 """bench/rtf_cosim_vs_exudyn.py's baselines (the bench itself is not run in CI): the floor
 loop (the PD law on its precomputed reference) drives the rig exactly as the controller's
 Python reference does, so the two "alone" runs are the same gait; the co-simulation's loop
-timing brackets its steps."""
+timing brackets its steps; the interleaved loops (the headline) take their turns, LIPE's and
+AutoLEE-II's."""
 
 from __future__ import annotations
 
@@ -50,3 +51,12 @@ def test_interleaved_loops_take_turns_and_keep_the_same_gait(tmp_path):
     assert set(per_step) == {"co-simulation", "floor", "with Python controller"}
     for wall, cpu in per_step.values():
         assert 0.0 < wall < 0.1 and 0.0 < cpu < 0.1  # seconds per 1 ms step
+
+
+def test_interleaved_autolee2_against_its_python_controller_loop(tmp_path):
+    sc = load_scenario(PROJECT_ROOT / "scenarios" / "autolee2_squat.yaml")
+    sc = sc.model_copy(update={"duration_s": 0.6})
+    per_step = rtf.run_interleaved(sc, tmp_path / "a.mcap", chunk=250)
+    assert set(per_step) == {"co-simulation", "with Python controller"}  # no floor here
+    for wall, cpu in per_step.values():
+        assert 0.0 < wall < 1.0 and 0.0 < cpu < 1.0
