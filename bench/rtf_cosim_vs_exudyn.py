@@ -5,8 +5,8 @@
 (LIPE and AutoLEE-II scenarios: e.g. --scenario scenarios/autolee2_squat.yaml --seconds 4)
 
 The headline: the co-simulation's loop and the alone loops (2. and 3. below; AutoLEE-II: 3.)
-in one process, taking turns every 500 steps (`run_interleaved`: a step hook of the co-simulation
-runs the alone loops' next chunk), so all three see the same machine state.  This
+in one process, taking turns every 500 steps (`run_interleaved`: a step hook of the
+co-simulation runs the alone loops' next chunk), so all see the same machine state.  This
 virtual machine's speed changes by up to ~2x within a minute (2026-12-14: the floor's loop
 at 71-151 us per step between runs), so ratios of separate runs scatter (pairs of adjacent
 runs 0.56-0.84 in one bench run) while the interleaved ratio held 0.74-0.76 through those
@@ -110,7 +110,7 @@ def run_cosim(sc, out: Path, mech: dict | None = None, phases: tuple | None = No
 
 class AutoleeLoop:
     """The AutoLEE-II model alone with ideal joint torques from the zmp_com Python reference
-    (module docstring, run 3), stepped in ranges like `AloneLoop`."""
+    (module docstring, run 3), stepped in ranges like `LipeLoop`."""
 
     def __init__(self, sc):
         from controller.zmp_com import ZmpCom, ZmpComParams
@@ -139,18 +139,24 @@ class AutoleeLoop:
         return final
 
 
-def run_autolee2_alone(sc) -> Timing:
-    loop = AutoleeLoop(sc)
+def _run_alone(loop, n: int) -> Timing:
+    """A stepper (`LipeLoop`, `AutoleeLoop`) run on its own: initialization and n steps."""
     t0, c0 = time.perf_counter(), time.thread_time()
     loop.initialize()
     t1, c1 = time.perf_counter(), time.thread_time()
-    loop.steps(0, sc.n_steps)
+    loop.steps(0, n)
     t2, c2 = time.perf_counter(), time.thread_time()
-    loop.finish()
     return Timing(t2 - t0, c2 - c0, t2 - t1, c2 - c1)
 
 
-class AloneLoop:
+def run_autolee2_alone(sc) -> Timing:
+    loop = AutoleeLoop(sc)
+    timing = _run_alone(loop, sc.n_steps)
+    loop.finish()
+    return timing
+
+
+class LipeLoop:
     """The LIPE rig alone on the scenario's gait (module docstring, runs 2 and 3), stepped
     in ranges of steps (`steps`), so it can also run interleaved with a co-simulation
     (`run_interleaved`)."""
@@ -205,14 +211,10 @@ class AloneLoop:
 
 
 def run_exudyn_alone(sc, floor: bool) -> tuple[Timing, list[float]]:
-    """An `AloneLoop` run on its own; returns the timing and the final outputs."""
-    loop = AloneLoop(sc, floor)
-    t0, c0 = time.perf_counter(), time.thread_time()
-    loop.initialize()
-    t1, c1 = time.perf_counter(), time.thread_time()
-    loop.steps(0, sc.n_steps)
-    t2, c2 = time.perf_counter(), time.thread_time()
-    return Timing(t2 - t0, c2 - c0, t2 - t1, c2 - c1), loop.finish()
+    """A `LipeLoop` run on its own; returns the timing and the final outputs."""
+    loop = LipeLoop(sc, floor)
+    timing = _run_alone(loop, sc.n_steps)
+    return timing, loop.finish()
 
 
 def run_interleaved(sc, out: Path, chunk: int = 500) -> dict[str, tuple[float, float]]:
@@ -225,7 +227,7 @@ def run_interleaved(sc, out: Path, chunk: int = 500) -> dict[str, tuple[float, f
     if sc.device == "autolee2":
         loops = {"with Python controller": AutoleeLoop(sc)}
     else:
-        loops = {"floor": AloneLoop(sc, True), "with Python controller": AloneLoop(sc, False)}
+        loops = {"floor": LipeLoop(sc, True), "with Python controller": LipeLoop(sc, False)}
     for loop in loops.values():
         loop.initialize()
     chunks: list[tuple[float, str, float, float]] = []  # start, loop, wall, CPU
