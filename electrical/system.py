@@ -1018,5 +1018,5 @@ class SourceWindow:
 # ElectricalSystem.step in C (None: the Python statements); it calls Battery's C twins of
 # step and outputs directly (no method frame: ~1 us each in a step, after the solver's)
 _c_step = getattr(electrical_step(), "step", None)
-if _c_step is not None and native_battery() is not None:
-    electrical_step().set_battery(Battery, native_battery().step, native_battery().outputs)
+if _c_step is not None and (_bat_c := native_battery()) is not None:
+    electrical_step().set_battery(Battery, _bat_c.step, _bat_c.outputs)

@@ -8,10 +8,10 @@
  *   step(sys, t, h) -> bool   (after the step's step-length test)
  *       True: done (actuators, sink powers, chopper power, then ``tail`` below: the pack
  *       current, the bookkeeping of the sinks, the battery step, the joints' slow states,
- *       the outputs, written into the list ``y`` item by item).  False: the Python statements must run (the pack cannot supply the
- *       power -- brown-out or error --, the chopper switches on, a non-finite input, or an
- *       object is not what the hot path expects); what was written by then the Python
- *       statements write again the same way.
+ *       the outputs, written into the list ``y`` item by item).  False: the Python
+ *       statements must run (the pack cannot supply the power -- brown-out or error --, the
+ *       chopper switches on, a non-finite input, or an object is not what the hot path
+ *       expects); what was written by then the Python statements write again the same way.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -138,7 +138,7 @@ done:
  * below passes what it has read: the pack, the sink powers dict and its values pv, the
  * parameters, the joints' C object): the pack current, the bookkeeping of the sinks, the
  * battery step, the joints' slow states, the outputs.  Py_True: done; Py_False: the Python
- * statements must run (nothing written yet); NULL: an error.  Borrowed result. */
+ * statements must run (nothing written here yet); NULL: an error.  Borrowed result. */
 static PyObject *tail(PyObject *sys, PyObject *bat, PyObject *ps, double *pv, PyObject *params,
                       PyObject *native, double p_bus, double p_chop, PyObject *t_obj,
                       PyObject *h_obj)
@@ -304,13 +304,13 @@ static PyObject *step(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
         if (ok) res = Py_False;
         goto done;
     }
-    if (dset(ps, K_BASE, base) < 0 || dset(ps, K_DRIVE, q[1]) < 0 || dset(ps, K_GEAR, q[2]) < 0 ||
-        dset(ps, K_COMP, 0.0) < 0 || dset(ps, K_CU, q[3]) < 0 || dset(ps, K_FR, q[4]) < 0 ||
-        dset(ps, K_MECH, q[5]) < 0)
-        goto done;
-    double pv[N_K] = {0.0}; /* the sink powers as written (tail reads them here, not back) */
+    /* the sink powers, written in this order; tail gets them here, not read back */
+    double pv[N_K] = {0.0};
     pv[K_BASE] = base, pv[K_DRIVE] = q[1], pv[K_GEAR] = q[2], pv[K_COMP] = 0.0;
     pv[K_CU] = q[3], pv[K_FR] = q[4], pv[K_MECH] = q[5];
+    static const int written[] = {K_BASE, K_DRIVE, K_GEAR, K_COMP, K_CU, K_FR, K_MECH};
+    for (size_t j = 0; j < sizeof written / sizeof written[0]; j++)
+        if (dset(ps, written[j], pv[written[j]]) < 0) goto done;
     const double p_bus = q[0];
     double p_chop = 0.0;
     if (p_bus < 0.0) { /* _chopper: regeneration beyond the pack's charge limit */
