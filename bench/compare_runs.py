@@ -21,8 +21,9 @@ and controller components after every step (float64, compared as bit patterns, s
 0.0 and NaN payloads count), and every CAN frame sent or delivered (id, time, data bytes).
 The trace hooks wrap the master's ``_step`` and each bus link's ``send`` and
 ``router.deliver`` (cosim/master.py internals: adapt them here if the master changes); a
-wrapped router turns off the C path of a link's cache hits (can_links.py NativeLink.advance),
-so compare the MCAP files of plain ``exocosim run`` runs too for that path.
+wrapped router turns off the C path of a link's cache hits (can_links.py NativeLink.advance)
+and the C exchange (fast_exchange), so compare the MCAP files of plain ``exocosim run`` runs
+too for those paths, or trace the ports alone (``--no-frames``).
 """
 
 from __future__ import annotations
@@ -122,8 +123,13 @@ def compare_trace(a: Path, b: Path, limit: int = 20) -> list[str]:
 
 
 # -- making a run ------------------------------------------------------------------------
-def run_with_trace(scenario: str, seconds: float | None, out: Path, rate_hz: float | None):
-    """Run the scenario, write out.mcap (its own recording) and out.npz (the trace)."""
+def run_with_trace(
+    scenario: str, seconds: float | None, out: Path, rate_hz: float | None, frames_too: bool = True
+):
+    """Run the scenario, write out.mcap (its own recording) and out.npz (the trace: every
+    step's component ports and, with ``frames_too``, every frame sent and delivered -- which
+    keeps the run on the Python CAN path: the C exchange runs only where nothing observes the
+    frames, cosim/can_links.py fast_exchange)."""
     import cosim
     import electrical
     from cosim.component import port_offsets
@@ -151,7 +157,7 @@ def run_with_trace(scenario: str, seconds: float | None, out: Path, rate_hz: flo
             rows[f"{c}_y"].append(list(comp.y))
 
     m._step = traced_step
-    for link in m.links:
+    for link in m.links if frames_too else ():
         send, deliver = link.send, link.router.deliver  # what the master calls
 
         def traced_send(msg, t_ns, _send=send):
@@ -196,6 +202,11 @@ def main() -> int:
     ap.add_argument("--seconds", type=float, help="override duration_s for --run")
     ap.add_argument("--rate-hz", type=float, help="override recording.rate_hz for --run")
     ap.add_argument(
+        "--no-frames",
+        action="store_true",
+        help="trace the ports only (with the frames traced, the CAN exchange runs in Python)",
+    )
+    ap.add_argument(
         "--ignore-meta",
         action="append",
         default=[],
@@ -206,7 +217,7 @@ def main() -> int:
     if args.run:
         if args.out is None:
             ap.error("--run needs --out")
-        run_with_trace(args.run, args.seconds, args.out, args.rate_hz)
+        run_with_trace(args.run, args.seconds, args.out, args.rate_hz, not args.no_frames)
         return 0
     if len(args.files) != 2:
         ap.error("give two files to compare (or --run)")

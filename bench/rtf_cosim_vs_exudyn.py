@@ -57,6 +57,7 @@ import time
 from collections import defaultdict
 from dataclasses import dataclass
 from pathlib import Path
+from types import SimpleNamespace
 
 from controller.gait_reference import hip_reference, ramp
 from controller.pd_trajectory import PdTrajectory, PdTrajectoryParams, hip_accel, limit_torque
@@ -310,7 +311,18 @@ def _instrument(m: Master, timers: dict, calls: dict) -> None:
         m._copy = _timed(m._copy, "port copies", timers, calls)
 
     m._wire_plans = wired
-    m._record = _timed(m._record, "recording (MCAP)", timers, calls)
+    record = _timed(m._record, "recording (MCAP)", timers, calls)
+
+    def timed_record(*a):  # from the run's first sample on, its CAN exchange is chosen
+        ex = m._exchange
+        if ex is not None and type(ex) is not SimpleNamespace:  # the C exchange, timed
+            m._exchange = SimpleNamespace(  # (can_links.py fast_exchange; misses: the above)
+                feedback=_timed(ex.feedback, "CAN: SYNC + feedback + bus (C)", timers, calls),
+                commands=_timed(ex.commands, "CAN: commands + bus (C)", timers, calls),
+            )
+        return record(*a)
+
+    m._record = timed_record
 
 
 def _wrapper_ns() -> float:

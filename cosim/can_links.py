@@ -4,17 +4,21 @@ drive protocol of the scenario (``NativeLink``: the device's DBC frames; ``Cia40
 CANopen CiA 402 PDOs), and the main *board* that decodes the feedback for the controller and
 sends its commands (``NativeBoard``, ``Cia402Board``, ``LsBusBoard`` for a controller that
 talks CAN itself).  The master's step calls ``link.begin_step`` (steps 1-2), ``link.advance``
-(steps 3 and 5) and the board; the protocol details stay here.
+(steps 3 and 5) and the board; the protocol details stay here.  `fast_exchange` gives the
+master both in two C calls per step where nothing but the nodes observes the frames.
 """
 
 from __future__ import annotations
+
+import functools
+import os
 
 import can
 
 from cosim import can_nodes
 from cosim.can_bus import CanBus
 from cosim.can_faults import FaultInjector
-from cosim.can_nodes import NEVER_NS, CanRouter
+from cosim.can_nodes import NEVER_NS, CanRouter, ControllerNode, DriveNode
 from cosim.cia402 import CanopenExchange
 
 
@@ -347,3 +351,76 @@ class Cia402Board:
         # first SYNC in Operational (~1 ms), so the watchdog counts from t = 0, not "never"
         m, j = self._src[i]
         return t_ns - max(m.last_feedback_ns[j], 0)
+
+
+def fast_exchange(links: list[BusLink], board, quiet: bool):
+    """The C twin of a step's CAN exchange (can_frames.c ``Exchange``), or None.
+
+    ``feedback(t_ns, t_limit, mech_y, elec_y)`` is the link's ``begin_step`` and its advance
+    to ``t_limit``, ``commands(cmd, enable, t_ns, t_limit)`` the board's ``send_commands`` and
+    the advance, each without python-can Messages when the bus replays a cached pattern;
+    False (nothing done) when not, and the caller runs the Python path.  Only where the
+    frames are observed by nothing but the nodes and the bus counts: the DBC protocol on one
+    classic fast-mode bus (``quiet``: no CAN log or /can topic; no fault injector, no custom
+    timing, no listeners -- checked at every call), the plain nodes with their C per-frame
+    methods, routed one receiver per id.  ``EXOCOSIM_PYTHON_CAN_EXCHANGE=1`` keeps the
+    Python path (the reference; the results are bit-identical, tests/cosim/test_can_exchange.py).
+    """
+    cf = can_nodes._c_nodes
+    if cf is None or not quiet or os.environ.get("EXOCOSIM_PYTHON_CAN_EXCHANGE"):
+        return None
+    if len(links) != 1 or type(board) is not NativeBoard or type(links[0]) is not NativeLink:
+        return None
+    link, ctrl = links[0], board.node
+    bus, router = link.bus, link.router
+    nodes = (ctrl, *(d for _, d in link._drive_nodes))
+    if (
+        link.faults is not None
+        or link.send is not bus.send  # CAN FD, or an injector
+        or bus.fidelity != "fast"
+        or bus._replay is None
+        or bus._custom_timing
+        or bus.advance != bus._advance_fast
+        or type(ctrl) is not ControllerNode
+        or any(type(d) is not DriveNode for d in nodes[1:])
+        or type(router) is not CanRouter
+        or "deliver" in vars(router)
+        or any(
+            f in vars(n) for n in nodes for f in ("sync_frame", "feedback_frame", "command_frames")
+        )
+        or ctrl._sync_ext
+        or ctrl.sync_id in router._dispatch
+        or ctrl.sync_id not in router._broadcast
+    ):
+        return None
+
+    def codec(fc):  # the C Codec behind a FrameCodec, or None
+        c = getattr(fc.encode, "__self__", None)
+        return c if type(c) is cf.Codec and not fc.is_extended else None
+
+    def receiver(fid: int, func):  # the one node the router hands frame fid to, by func
+        h = router._single.get(fid)
+        ok = type(h) is functools.partial and h.func is func and len(h.args) == 1
+        return h.args[0] if ok and not h.keywords else None
+
+    feeds = []
+    for i, d in link._drive_nodes:
+        fid = d._fb.frame_id
+        slot = ctrl._fb_slots.get(fid)
+        if slot is None or receiver(fid, cf.ctrl_feedback_in) is not ctrl:
+            return None
+        ci, cfc, cv, cix = slot
+        feeds.append((i, d, codec(d._fb), d._fb_values, d._fb_idx, fid, ci, codec(cfc), cv, cix))
+    cmds = []
+    for fc, v, idx in ctrl._cmd_slots:
+        d = receiver(fc.frame_id, cf.drive_command_in)
+        if d not in nodes[1:] or d._cmd.frame_id != fc.frame_id:
+            return None
+        cmds.append((codec(fc), v, idx, fc.frame_id, d, codec(d._cmd), d._cmd_values))
+    if any(e[2] is None or e[7] is None for e in feeds) or any(
+        e[0] is None or e[5] is None for e in cmds
+    ):
+        return None
+    return cf.Exchange(
+        bus, router, ctrl, ctrl.sync_id, link._index, tuple(feeds), tuple(cmds)
+    )  # fmt: skip

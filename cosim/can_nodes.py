@@ -149,7 +149,11 @@ class FrameCodec:
         )
         # the compiled path in C (cosim/native/can_frames.c Codec: the same arithmetic, the
         # same saturation counts and errors; bit-identical, tested) when it builds
-        cf = can_frames() if native and compilable and self.length <= 8 else None
+        cf = (
+            can_frames()
+            if native and compilable and self.length <= 8 and len(specs) <= 64
+            else None
+        )
         if cf is not None:
             c = cf.Codec(
                 tuple((st, m, sc, of, lo, hi, sb) for (st, m, sc, of, sb), (lo, hi) in

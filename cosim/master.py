@@ -74,6 +74,7 @@ from cosim.can_links import (
     NativeBoard,
     NativeLink,
     Probe,
+    fast_exchange,
 )
 from cosim.can_log import CanLog
 from cosim.can_nodes import ControllerNode, DriveNode, load_dbc
@@ -299,6 +300,7 @@ class Master:
         self.can_log: CanLog | None = None  # opened by run()
         self._frames_to = None  # /can recording (run())
         self._quiet_links = None  # _deliver's short path (run())
+        self._exchange = None  # steps 2-3 and 5 in C where nothing else sees frames (run())
         # called after every step with the global time (cosim/can_interface.py example)
         self.step_hooks: list = []
         self._offset_s = 0.0  # global minus fast clock (accelerated endurance)
@@ -586,6 +588,7 @@ class Master:
         self._frames_to = self._frame_recording(rec)
         quiet = self.can_log is None and self._frames_to is None
         self._quiet_links = tuple(self.links) if quiet else None  # _deliver's short path
+        self._exchange = fast_exchange(self.links, self._board, quiet)
         status, error, k, cut_off, failure = "completed", None, 0, False, None
         n_steps = sc.n_steps  # global steps (jumps of the accelerated mode count)
         record_every = sc.record_every  # a computed property: once, not every step
@@ -1067,15 +1070,22 @@ class Master:
         h, n = self.h, self.n
         t = k * h
         t_ns = k * self.h_ns
-        mech_y, elec, ctrl, board = self.mech.y, self.elec, self.ctrl, self._board
-        # 1.-2. sensor values at t -> SYNC and feedback (DBC frames / CiA 402 samples and
-        # TPDOs in reply to the SYNC) onto each bus
-        for link in self.links:
-            link.begin_step(t_ns, self.h_ns, mech_y, elec.y)
-        # 3. deliver up to the controller's sample instant (late commands of the previous
-        # step count); decode into FMU inputs
+        mech_y, elec, ctrl, board, ex = (
+            self.mech.y,
+            self.elec,
+            self.ctrl,
+            self._board,
+            self._exchange,
+        )
         t_sample = t_ns + self.sample_ns
-        self._deliver(t_sample, t_ns, count_late=True)
+        # 1.-2. sensor values at t -> SYNC and feedback (DBC frames / CiA 402 samples and
+        # TPDOs in reply to the SYNC) onto each bus; 3. deliver up to the controller's sample
+        # instant (late commands of the previous step count); decode into FMU inputs.
+        # Both in one C call where it replays a cached bus pattern (fast_exchange)
+        if ex is None or not ex.feedback(t_ns, t_sample, mech_y, elec.y):
+            for link in self.links:
+                link.begin_step(t_ns, self.h_ns, mech_y, elec.y)
+            self._deliver(t_sample, t_ns, count_late=True)
         copy = self._copy  # the element copies of _wire_plans
         copy(self._to_ctrl)  # decoded q, qd, tau_meas per joint; the board's own sensors
         if self._ci_mode is not None:
@@ -1087,9 +1097,10 @@ class Master:
         cmd = ctrl.y[self._c_tau : self._c_tau + n]
         if self._watchdog:  # main board: stale feedback -> fault state, drives off
             self._feedback_watchdog(t_sample)
-        board.send_commands(cmd, not self.ctrl_fault, t_sample)
         t_edge = t_ns + self.h_ns - 1
-        self._deliver(t_edge, t_ns, count_late=False)
+        if ex is None or not ex.commands(cmd, not self.ctrl_fault, t_sample, t_edge):
+            board.send_commands(cmd, not self.ctrl_fault, t_sample)
+            self._deliver(t_edge, t_ns, count_late=False)
         # the drives' command watchdogs at the step boundary, their torque setpoints in
         for i in self._setpoints(self.drives, t_edge, self._timed_out, elec.u, self._ei_tau):
             d = self.drives[i]  # its watchdog changed state

@@ -27,6 +27,8 @@
  *       frame CAN FD with bit-rate switch first (CanBus.send_fd).
  *   Codec(...): FrameCodec's encode / decode (cosim/can_nodes.py), see below.
  *   route(single, dispatch, broadcast, frames, delivery_ns): CanRouter.deliver's loop.
+ *   Exchange(...): a step's DBC exchange on a quiet fast bus without Message objects (the
+ *       nodes' sends, the cached pattern's replay and the routing in two calls), see below.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -528,8 +530,10 @@ static int codec_init(Codec *self, PyObject *args, PyObject *kw)
                                      &PyList_Type, &sat, &PyTuple_Type, &names, &message))
         return -1;
     n = PyTuple_GET_SIZE(specs);
-    if (length < 0 || length > 8 || PyList_GET_SIZE(sat) != n || PyTuple_GET_SIZE(names) != n) {
-        PyErr_SetString(PyExc_ValueError, "Codec: length 0..8, one saturation and name per spec");
+    if (length < 0 || length > 8 || n > 64 || PyList_GET_SIZE(sat) != n ||
+        PyTuple_GET_SIZE(names) != n) {
+        PyErr_SetString(PyExc_ValueError,
+                        "Codec: length 0..8, <= 64 signals, one saturation and name per spec");
         return -1;
     }
     PyMem_Free(self->sig);
@@ -575,10 +579,41 @@ static int count_saturation(Codec *self, Py_ssize_t i)
     return 0;
 }
 
-static PyObject *codec_encode(Codec *self, PyObject *values)
+/* The frame data of the doubles v[0..n) (the encode arithmetic above): values outside their
+ * range are clamped and marked in *clamped (bit i: signal i); -1, or the index of the first
+ * NaN (the data then unfinished).  No side effects: the caller counts the saturations. */
+static Py_ssize_t pack(const Codec *self, const double *v, unsigned char *out, uint64_t *clamped)
 {
     uint64_t x = 0;
+    *clamped = 0;
+    for (Py_ssize_t i = 0; i < self->n; i++) {
+        const Sig *g = &self->sig[i];
+        double w = v[i];
+        if (!(g->lo <= w && w <= g->hi)) { /* out of range or NaN (rare) */
+            if (w > g->hi) w = g->hi;
+            else if (w < g->lo) w = g->lo;
+            else return i;
+            *clamped |= 1ull << i;
+        }
+        x |= ((uint64_t)(int64_t)nearbyint((w - g->offset) / g->scale) & g->mask) << g->start;
+    }
+    for (Py_ssize_t k = 0; k < self->length; k++) out[k] = (unsigned char)(x >> (8 * k));
+    return -1;
+}
+
+/* the saturations pack marked, counted in the caller's list */
+static int count_clamped(Codec *self, uint64_t clamped)
+{
+    for (Py_ssize_t i = 0; clamped; i++, clamped >>= 1)
+        if ((clamped & 1) && count_saturation(self, i) < 0) return -1;
+    return 0;
+}
+
+static PyObject *codec_encode(Codec *self, PyObject *values)
+{
     unsigned char out[8];
+    double v[64];
+    uint64_t clamped;
     PyObject *seq = PySequence_Fast(values, "encode: values must be a sequence");
     if (seq == NULL) return NULL;
     if (PySequence_Fast_GET_SIZE(seq) < self->n) {
@@ -587,37 +622,50 @@ static PyObject *codec_encode(Codec *self, PyObject *values)
         return NULL;
     }
     for (Py_ssize_t i = 0; i < self->n; i++) {
-        const Sig *g = &self->sig[i];
-        double v = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(seq, i));
-        if (v == -1.0 && PyErr_Occurred()) {
+        v[i] = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(seq, i));
+        if (v[i] == -1.0 && PyErr_Occurred()) {
             Py_DECREF(seq);
             return NULL;
         }
-        if (!(g->lo <= v && v <= g->hi)) { /* out of range or NaN (rare) */
-            if (v > g->hi) v = g->hi;
-            else if (v < g->lo) v = g->lo;
-            else {
-                Py_DECREF(seq);
-                PyErr_Format(PyExc_ValueError, "%U.%U is NaN", self->message,
-                             PyTuple_GET_ITEM(self->names, i));
-                return NULL;
-            }
-            if (count_saturation(self, i) < 0) {
-                Py_DECREF(seq);
-                return NULL;
-            }
-        }
-        x |= ((uint64_t)(int64_t)nearbyint((v - g->offset) / g->scale) & g->mask) << g->start;
     }
     Py_DECREF(seq);
-    for (Py_ssize_t k = 0; k < self->length; k++) out[k] = (unsigned char)(x >> (8 * k));
+    const Py_ssize_t nan = pack(self, v, out, &clamped);
+    if (count_clamped(self, clamped) < 0) return NULL; /* those before a NaN, as before */
+    if (nan >= 0) {
+        PyErr_Format(PyExc_ValueError, "%U.%U is NaN", self->message,
+                     PyTuple_GET_ITEM(self->names, nan));
+        return NULL;
+    }
     return PyByteArray_FromStringAndSize((const char *)out, self->length);
+}
+
+/* the values of data d[0..len) into out (a list of at least n items): 0, or -1 with a
+ * ValueError when len is not the DBC length (or another error) */
+static int decode_raw(Codec *self, const unsigned char *d, Py_ssize_t len, PyObject *out)
+{
+    uint64_t x = 0;
+    if (len != self->length) {
+        PyErr_Format(PyExc_ValueError, "%U: %zd data bytes, the DBC says %zd", self->message,
+                     len, self->length);
+        return -1;
+    }
+    for (Py_ssize_t k = 0; k < len; k++) x |= (uint64_t)d[k] << (8 * k);
+    for (Py_ssize_t i = 0; i < self->n; i++) {
+        const Sig *g = &self->sig[i];
+        uint64_t r = (x >> g->start) & g->mask;
+        int64_t s = (int64_t)r;
+        PyObject *f;
+        if (r & g->sign_bit) s = (int64_t)r - (int64_t)(g->sign_bit << 1);
+        f = PyFloat_FromDouble((double)s * g->scale + g->offset);
+        if (f == NULL) return -1;
+        PyList_SetItem(out, i, f); /* steals f */
+    }
+    return 0;
 }
 
 static PyObject *codec_decode(Codec *self, PyObject *const *args, Py_ssize_t nargs)
 {
     Py_buffer view;
-    uint64_t x = 0;
     PyObject *out;
     if (nargs != 2 || !PyList_Check(args[1])) {
         PyErr_SetString(PyExc_TypeError, "decode(data, out: list)");
@@ -629,24 +677,9 @@ static PyObject *codec_decode(Codec *self, PyObject *const *args, Py_ssize_t nar
         return NULL;
     }
     if (PyObject_GetBuffer(args[0], &view, PyBUF_SIMPLE) < 0) return NULL;
-    if (view.len != self->length) {
-        PyErr_Format(PyExc_ValueError, "%U: %zd data bytes, the DBC says %zd", self->message,
-                     view.len, self->length);
-        PyBuffer_Release(&view);
-        return NULL;
-    }
-    for (Py_ssize_t k = 0; k < view.len; k++) x |= (uint64_t)((unsigned char *)view.buf)[k] << (8 * k);
+    const int r = decode_raw(self, (const unsigned char *)view.buf, view.len, out);
     PyBuffer_Release(&view);
-    for (Py_ssize_t i = 0; i < self->n; i++) {
-        const Sig *g = &self->sig[i];
-        uint64_t r = (x >> g->start) & g->mask;
-        int64_t s = (int64_t)r;
-        PyObject *f;
-        if (r & g->sign_bit) s = (int64_t)r - (int64_t)(g->sign_bit << 1);
-        f = PyFloat_FromDouble((double)s * g->scale + g->offset);
-        if (f == NULL) return NULL;
-        PyList_SetItem(out, i, f); /* steals f */
-    }
+    if (r < 0) return NULL;
     Py_INCREF(out);
     return out;
 }
@@ -888,6 +921,52 @@ static int set_mslot(PyObject *m, int i, PyObject *v)
     return PyObject_SetAttrString(m, mslot_names[i], v);
 }
 
+/* bus._batch.now = bus._now_ns = t (an advance's first statements): 0, or -1 on an error */
+static int bus_to(PyObject *bus, PyObject *t_obj)
+{
+    PyObject *b = aget(bus, &A__batch);
+    if (b == NULL) return -1;
+    const int r = b != Py_None ? PyObject_SetAttr(b, A_now.name, t_obj) : 0;
+    Py_DECREF(b);
+    return r < 0 ? -1 : aset(bus, &A__now_ns, t_obj);
+}
+
+/* a replay's counts: the bus free from now + last on, the pattern's frames, bits, busy time,
+ * latency and deadline misses added to the bus's, the pattern's unfolded hits (and the bus's
+ * _dirty list at its first); 0, or -1 on an error */
+static int add_pattern(PyObject *bus, PyObject *p, long long now, long long last)
+{
+    int ok = 1;
+    if (aset_ll(bus, &A__free_ns, now + last) < 0) return -1;
+    const long long frames = aget_ll(p, &A_frames, &ok), bits = aget_ll(p, &A_bits, &ok),
+                    busy = aget_ll(p, &A_busy, &ok), lat = aget_ll(p, &A_max_latency, &ok),
+                    misses = aget_ll(p, &A_misses, &ok);
+    if (!ok) return -1;
+    if (aadd_ll(bus, &A_frames_delivered, frames) < 0 ||
+        aadd_ll(bus, &A_bits_transmitted, bits) < 0 || aadd_ll(bus, &A__busy_done_ns, busy) < 0)
+        return -1;
+    const long long win = aget_ll(bus, &A__win_max_latency_ns, &ok);
+    if (!ok || (lat > win && aset_ll(bus, &A__win_max_latency_ns, lat) < 0)) return -1;
+    if (misses) {
+        const long long cm = aget_ll(p, &A_counted_misses_p, &ok);
+        if (!ok || aadd_ll(bus, &A_deadline_misses, misses) < 0 ||
+            aadd_ll(bus, &A_counted_misses, cm) < 0)
+            return -1;
+    }
+    const long long unfolded = aget_ll(p, &A_unfolded, &ok);
+    if (!ok) return -1;
+    if (!unfolded) {
+        PyObject *dirty = aget(bus, &A__dirty);
+        if (dirty == NULL) return -1;
+        const int r = PyList_Check(dirty) ? PyList_Append(dirty, p) : -1;
+        if (r < 0 && !PyErr_Occurred()) PyErr_SetString(PyExc_TypeError, "replay: _dirty");
+        Py_DECREF(dirty);
+        if (r < 0) return -1;
+    }
+    if (aset_ll(p, &A_unfolded, unfolded + 1) < 0) return -1;
+    return 0;
+}
+
 /* The statements of CanBus._advance_fast_py from ``self._now_ns = t_ns`` on, for a pattern
  * ``p`` of the batch (``order`` / ``ends`` checked against it: indices in range, ints): the
  * frames delivered, bus and pattern statistics, listeners.  Returns the delivered list (a new
@@ -900,10 +979,7 @@ static PyObject *apply(PyObject *bus, PyObject *t_obj, long long now, PyObject *
     const Py_ssize_t nb = PyList_GET_SIZE(msgs);
     const long long last = aget_ll(p, &A_last, &ok);
     if (!ok) goto done;
-    if ((v = aget(bus, &A__batch)) == NULL) goto done;
-    if (v != Py_None && PyObject_SetAttr(v, A_now.name, t_obj) < 0) goto done;
-    if (aset(bus, &A__now_ns, t_obj) < 0) goto done;
-    Py_CLEAR(v);
+    if (bus_to(bus, t_obj) < 0) goto done;
     if ((v = aget(p, &A_identity)) == NULL) goto done;
     if (v == Py_True) {
         if ((out = PyList_GetSlice(msgs, 0, nb)) == NULL) goto done;
@@ -948,33 +1024,7 @@ static PyObject *apply(PyObject *bus, PyObject *t_obj, long long now, PyObject *
         Py_DECREF(ch); /* only compared with None */
         if (ch == Py_None && set_mslot(m, M_CH, name) < 0) goto done;
     }
-    if (aset_ll(bus, &A__free_ns, now + last) < 0) goto done;
-    const long long frames = aget_ll(p, &A_frames, &ok), bits = aget_ll(p, &A_bits, &ok),
-                    busy = aget_ll(p, &A_busy, &ok), lat = aget_ll(p, &A_max_latency, &ok),
-                    misses = aget_ll(p, &A_misses, &ok);
-    if (!ok) goto done;
-    if (aadd_ll(bus, &A_frames_delivered, frames) < 0 ||
-        aadd_ll(bus, &A_bits_transmitted, bits) < 0 || aadd_ll(bus, &A__busy_done_ns, busy) < 0)
-        goto done;
-    const long long win = aget_ll(bus, &A__win_max_latency_ns, &ok);
-    if (!ok || (lat > win && aset_ll(bus, &A__win_max_latency_ns, lat) < 0)) goto done;
-    if (misses) {
-        const long long cm = aget_ll(p, &A_counted_misses_p, &ok);
-        if (!ok || aadd_ll(bus, &A_deadline_misses, misses) < 0 ||
-            aadd_ll(bus, &A_counted_misses, cm) < 0)
-            goto done;
-    }
-    const long long unfolded = aget_ll(p, &A_unfolded, &ok);
-    if (!ok) goto done;
-    if (!unfolded) {
-        PyObject *dirty = aget(bus, &A__dirty);
-        if (dirty == NULL) goto done;
-        const int r = PyList_Check(dirty) ? PyList_Append(dirty, p) : -1;
-        if (r < 0 && !PyErr_Occurred()) PyErr_SetString(PyExc_TypeError, "replay: _dirty");
-        Py_DECREF(dirty);
-        if (r < 0) goto done;
-    }
-    if (aset_ll(p, &A_unfolded, unfolded + 1) < 0) goto done;
+    if (add_pattern(bus, p, now, last) < 0) goto done;
     if (aset(bus, &A_delivered_ns, out_ns) < 0) goto done;
     Py_CLEAR(v);
     if ((v = aget(bus, &A_listeners)) == NULL) goto done;
@@ -1378,32 +1428,12 @@ static int decode_into(PyObject *codec, PyObject *msg, PyObject *values)
     return -1;
 }
 
-/* drive_command_in(node, msg, t_ns): DriveNode.on_frame */
-static PyObject *drive_command_in(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+/* the rest of DriveNode.on_frame once the command is decoded into v (its _cmd_values):
+ * the setpoint, enable, rolling counter, time t_obj and counts; 0, or -1 on an error */
+static int drive_store(PyObject *node, PyObject *v, PyObject *t_obj)
 {
-    (void)mod;
-    if (nargs != 3) {
-        PyErr_SetString(PyExc_TypeError, "drive_command_in(node, msg, t_ns)");
-        return NULL;
-    }
-    PyObject *node = args[0], *msg = args[1], *cmd = NULL, *fid = NULL, *cid = NULL;
-    PyObject *v = NULL, *idx = NULL, *x = NULL, *cnt = NULL, *r = NULL;
-    int ok = 1, ne;
-    if ((cmd = aget(node, &A__cmd)) == NULL) goto done;
-    if (Py_TYPE(msg) != slot_type) learn_slots(Py_TYPE(msg));
-    if ((fid = get(msg, A_ID)) == NULL || (cid = aget(cmd, &A_frame_id)) == NULL) goto done;
-    if ((ne = PyObject_RichCompareBool(fid, cid, Py_NE)) < 0) goto done;
-    if (ne) { /* not this drive's command */
-        r = Py_None;
-        goto done;
-    }
-    if ((v = aget(node, &A__cmd_values)) == NULL) goto done;
-    const int d = decode_into(cmd, msg, v);
-    if (d < 0) goto done;
-    if (d == 0) {
-        if (aadd_ll(node, &A_rx_errors, 1) == 0) r = Py_None;
-        goto done;
-    }
+    PyObject *idx = NULL, *x = NULL, *cnt = NULL;
+    int ok = 1, r = -1;
     if ((idx = aget(node, &A__cmd_idx)) == NULL) goto done;
     if (!PyTuple_Check(idx) || PyTuple_GET_SIZE(idx) != 3) {
         PyErr_SetString(PyExc_TypeError, "drive_command_in: _cmd_idx");
@@ -1424,19 +1454,50 @@ static PyObject *drive_command_in(PyObject *mod, PyObject *const *args, Py_ssize
     if ((counter == -1 && PyErr_Occurred()) || !ok) goto done;
     if (last >= 0 && counter != ((last + 1) & 15) && aadd_ll(node, &A_counter_errors, 1) < 0)
         goto done;
-    if (aset(node, &A_last_counter, cnt) < 0 || aset(node, &A_last_command_ns, args[2]) < 0 ||
+    if (aset(node, &A_last_counter, cnt) < 0 || aset(node, &A_last_command_ns, t_obj) < 0 ||
         aadd_ll(node, &A_commands_received, 1) < 0 || aset(node, &A_timed_out, Py_False) < 0)
         goto done;
-    r = Py_None;
+    r = 0;
+done:
+    Py_XDECREF(idx);
+    Py_XDECREF(x);
+    Py_XDECREF(cnt);
+    return r;
+}
+
+/* drive_command_in(node, msg, t_ns): DriveNode.on_frame */
+static PyObject *drive_command_in(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    (void)mod;
+    if (nargs != 3) {
+        PyErr_SetString(PyExc_TypeError, "drive_command_in(node, msg, t_ns)");
+        return NULL;
+    }
+    PyObject *node = args[0], *msg = args[1], *cmd = NULL, *fid = NULL, *cid = NULL;
+    PyObject *v = NULL, *r = NULL;
+    int ne;
+    if ((cmd = aget(node, &A__cmd)) == NULL) goto done;
+    if (Py_TYPE(msg) != slot_type) learn_slots(Py_TYPE(msg));
+    if ((fid = get(msg, A_ID)) == NULL || (cid = aget(cmd, &A_frame_id)) == NULL) goto done;
+    if ((ne = PyObject_RichCompareBool(fid, cid, Py_NE)) < 0) goto done;
+    if (ne) { /* not this drive's command */
+        r = Py_None;
+        goto done;
+    }
+    if ((v = aget(node, &A__cmd_values)) == NULL) goto done;
+    const int d = decode_into(cmd, msg, v);
+    if (d < 0) goto done;
+    if (d == 0) {
+        if (aadd_ll(node, &A_rx_errors, 1) == 0) r = Py_None;
+        goto done;
+    }
+    if (drive_store(node, v, args[2]) == 0) r = Py_None;
 done:
     Py_XINCREF(r);
     Py_XDECREF(cmd);
     Py_XDECREF(fid);
     Py_XDECREF(cid);
     Py_XDECREF(v);
-    Py_XDECREF(idx);
-    Py_XDECREF(x);
-    Py_XDECREF(cnt);
     return r;
 }
 
@@ -1451,42 +1512,13 @@ static int set_in_list_attr(PyObject *node, Attr *a, PyObject *i, PyObject *v)
     return r;
 }
 
-/* ctrl_feedback_in(node, msg, t_ns): ControllerNode.on_frame */
-static PyObject *ctrl_feedback_in(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+/* the rest of ControllerNode.on_frame once drive i's feedback is decoded into v (its
+ * slot's list; ix the slot's 5 indices): the values into the node's lists, the count and
+ * time t_obj; 0, or -1 on an error */
+static int ctrl_store(PyObject *node, PyObject *i, PyObject *v, PyObject *ix, PyObject *t_obj)
 {
-    (void)mod;
-    if (nargs != 3) {
-        PyErr_SetString(PyExc_TypeError, "ctrl_feedback_in(node, msg, t_ns)");
-        return NULL;
-    }
-    PyObject *node = args[0], *msg = args[1], *slots = NULL, *fid = NULL, *x = NULL, *r = NULL;
-    PyObject *fr = NULL, *inc = NULL;
-    if ((slots = aget(node, &A__fb_slots)) == NULL) goto done;
-    if (!PyDict_CheckExact(slots)) {
-        PyErr_SetString(PyExc_TypeError, "ctrl_feedback_in: _fb_slots");
-        goto done;
-    }
-    if (Py_TYPE(msg) != slot_type) learn_slots(Py_TYPE(msg));
-    if ((fid = get(msg, A_ID)) == NULL) goto done;
-    PyObject *slot = PyDict_GetItemWithError(slots, fid); /* borrowed */
-    if (slot == NULL) {
-        if (!PyErr_Occurred()) r = Py_None;
-        goto done;
-    }
-    if (!PyTuple_Check(slot) || PyTuple_GET_SIZE(slot) != 4 ||
-        !PyTuple_Check(PyTuple_GET_ITEM(slot, 3)) ||
-        PyTuple_GET_SIZE(PyTuple_GET_ITEM(slot, 3)) != 5) {
-        PyErr_SetString(PyExc_TypeError, "ctrl_feedback_in: a feedback slot");
-        goto done;
-    }
-    PyObject *i = PyTuple_GET_ITEM(slot, 0), *codec = PyTuple_GET_ITEM(slot, 1);
-    PyObject *v = PyTuple_GET_ITEM(slot, 2), *ix = PyTuple_GET_ITEM(slot, 3);
-    const int d = decode_into(codec, msg, v);
-    if (d < 0) goto done;
-    if (d == 0) {
-        if (aadd_ll(node, &A_rx_errors, 1) == 0) r = Py_None;
-        goto done;
-    }
+    PyObject *x = NULL, *fr = NULL, *inc = NULL;
+    int r = -1;
     Attr *names[4] = {&A_q, &A_qd, &A_tau_meas, &A_winding_temp_degC};
     for (int k = 0; k < 4; k++) {
         if ((x = PyObject_GetItem(v, PyTuple_GET_ITEM(ix, k))) == NULL) goto done;
@@ -1506,15 +1538,64 @@ static PyObject *ctrl_feedback_in(PyObject *mod, PyObject *const *args, Py_ssize
     inc = PyNumber_Add(x, one);
     Py_DECREF(one);
     if (inc == NULL || PyObject_SetItem(fr, i, inc) < 0) goto done;
-    if (set_in_list_attr(node, &A_last_feedback_ns, i, args[2]) < 0) goto done;
-    r = Py_None;
+    if (set_in_list_attr(node, &A_last_feedback_ns, i, t_obj) < 0) goto done;
+    r = 0;
+done:
+    Py_XDECREF(x);
+    Py_XDECREF(fr);
+    Py_XDECREF(inc);
+    return r;
+}
+
+static int tuple_of(PyObject *o, Py_ssize_t n) /* a tuple of n items */
+{
+    return PyTuple_Check(o) && PyTuple_GET_SIZE(o) == n;
+}
+
+/* a feedback slot of ControllerNode._fb_slots: (i, codec, values, 5 indices) */
+static int fb_slot_ok(PyObject *slot)
+{
+    return tuple_of(slot, 4) && tuple_of(PyTuple_GET_ITEM(slot, 3), 5);
+}
+
+/* ctrl_feedback_in(node, msg, t_ns): ControllerNode.on_frame */
+static PyObject *ctrl_feedback_in(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
+{
+    (void)mod;
+    if (nargs != 3) {
+        PyErr_SetString(PyExc_TypeError, "ctrl_feedback_in(node, msg, t_ns)");
+        return NULL;
+    }
+    PyObject *node = args[0], *msg = args[1], *slots = NULL, *fid = NULL, *r = NULL;
+    if ((slots = aget(node, &A__fb_slots)) == NULL) goto done;
+    if (!PyDict_CheckExact(slots)) {
+        PyErr_SetString(PyExc_TypeError, "ctrl_feedback_in: _fb_slots");
+        goto done;
+    }
+    if (Py_TYPE(msg) != slot_type) learn_slots(Py_TYPE(msg));
+    if ((fid = get(msg, A_ID)) == NULL) goto done;
+    PyObject *slot = PyDict_GetItemWithError(slots, fid); /* borrowed */
+    if (slot == NULL) {
+        if (!PyErr_Occurred()) r = Py_None;
+        goto done;
+    }
+    if (!fb_slot_ok(slot)) {
+        PyErr_SetString(PyExc_TypeError, "ctrl_feedback_in: a feedback slot");
+        goto done;
+    }
+    PyObject *i = PyTuple_GET_ITEM(slot, 0), *codec = PyTuple_GET_ITEM(slot, 1);
+    PyObject *v = PyTuple_GET_ITEM(slot, 2), *ix = PyTuple_GET_ITEM(slot, 3);
+    const int d = decode_into(codec, msg, v);
+    if (d < 0) goto done;
+    if (d == 0) {
+        if (aadd_ll(node, &A_rx_errors, 1) == 0) r = Py_None;
+        goto done;
+    }
+    if (ctrl_store(node, i, v, ix, args[2]) == 0) r = Py_None;
 done:
     Py_XINCREF(r);
     Py_XDECREF(slots);
     Py_XDECREF(fid);
-    Py_XDECREF(x);
-    Py_XDECREF(fr);
-    Py_XDECREF(inc);
     return r;
 }
 
@@ -1825,6 +1906,604 @@ static PyObject *commands_step(PyObject *mod, PyObject *const *args, Py_ssize_t 
     Py_RETURN_NONE;
 }
 
+/* ---- Exchange: a step's DBC exchange on one fast bus, without Message objects ----
+ *
+ * Exchange(bus, router, ctrl, sync_id, index, feeds, cmds): the statements of one step's
+ * CAN exchange on a NativeLink (cosim/can_links.py fast_exchange says when it applies: one
+ * classic fast-mode bus, no fault injector, listeners, CAN log or /can topic, the plain C
+ * nodes) as two calls:
+ *   feedback(t_ns, t_limit, mech_y, elec_y) -> bool: NativeLink.begin_step at t_ns (the
+ *       SYNC, each drive's feedback frame) and its advance to t_limit with the routing;
+ *   commands(cmd, enable, t_ns, t_limit) -> bool: NativeBoard.send_commands at t_ns and the
+ *       advance to t_limit.
+ * Each builds its frames as C structs (same data, bits and pattern key as the python-can
+ * Messages of the Python path) and, when the bus is idle with nothing batched and the
+ * batch's pattern is cached (CanBus._patterns, mirrored in a C table: patterns are never
+ * removed from it) and delivered by t_limit, replays it: the bus and pattern counts as
+ * CanBus._advance_fast_py / replay (add_pattern), the nodes' state as drive_feedback,
+ * ctrl_commands, ctrl_feedback_in and drive_command_in (the shared store functions), the
+ * router's broadcast count.  No Message objects, no batch lists, no key tuple.  False when
+ * not (a new pattern, a NaN to raise, a bus not idle ...): nothing changed but the drives'
+ * command watchdogs, checked at t_ns as the Python path checks them again (idempotent), and
+ * the caller runs the Python path.
+ *
+ * index: the offsets (q, qd in mech_y; tau, winding temperature in elec_y); feeds, per drive
+ * in send order: (joint, drive, codec, values, idx5, frame_id, ci, ccodec, cvalues, cidx5) --
+ * the drive's feedback Codec, _fb_values and _fb_idx, and the controller's slot for that
+ * frame (ControllerNode._fb_slots: drive index, its C Codec, values, indices); cmds, per
+ * ControllerNode._cmd_slots entry: (codec, values, idx3, frame_id, drive, dcodec, dvalues) --
+ * the controller's command Codec, values and indices, and the receiving drive with its
+ * command Codec and _cmd_values. */
+#define XF 16 /* frames per batch */
+
+typedef struct {
+    unsigned long id;
+    Py_ssize_t len;
+    unsigned char d[8];
+    uint64_t clamped; /* pack's saturations, counted at the commit */
+} XFrame;
+
+typedef struct {
+    uint64_t hash;
+    Py_ssize_t n3;
+    long long *key;
+    PyObject *p; /* the _Pattern (a strong reference) */
+} XEntry;
+
+typedef struct {
+    PyObject *node, *values, *ci, *cvalues, *cix;
+    Codec *codec, *ccodec;
+    Py_ssize_t joint, idx[5];
+    unsigned long id;
+} XFeed;
+
+typedef struct {
+    PyObject *values, *drive, *dvalues;
+    Codec *codec, *dcodec;
+    Py_ssize_t idx[3];
+    unsigned long id;
+} XCmd;
+
+typedef struct {
+    PyObject_HEAD
+    PyObject *bus, *router, *ctrl, *args; /* args keeps the borrowed pointers below alive */
+    unsigned long sync_id;
+    Py_ssize_t ix[4], nfb, ncmd;
+    XFeed fb[XF - 1];
+    XCmd cmd[XF];
+    XEntry *table;
+    size_t cap, used;
+    long long hits, declined; /* calls done in C / left to the Python path */
+} Exchange;
+
+static PyTypeObject *codec_type, *batch_type;
+ATTR(broadcast);
+
+static int exchange_traverse(Exchange *self, visitproc visit, void *arg)
+{
+    Py_VISIT(Py_TYPE(self));
+    Py_VISIT(self->bus);
+    Py_VISIT(self->router);
+    Py_VISIT(self->ctrl);
+    Py_VISIT(self->args);
+    for (size_t i = 0; i < self->cap; i++) Py_VISIT(self->table[i].p);
+    return 0;
+}
+
+static int exchange_clear(Exchange *self)
+{
+    for (size_t i = 0; i < self->cap; i++)
+        if (self->table[i].p != NULL) {
+            Py_CLEAR(self->table[i].p);
+            PyMem_Free(self->table[i].key);
+        }
+    self->used = 0;
+    Py_CLEAR(self->bus);
+    Py_CLEAR(self->router);
+    Py_CLEAR(self->ctrl);
+    Py_CLEAR(self->args); /* the calls refuse from here on */
+    return 0;
+}
+
+static void exchange_dealloc(Exchange *self)
+{
+    PyTypeObject *tp = Py_TYPE(self);
+    PyObject_GC_UnTrack(self);
+    exchange_clear(self);
+    PyMem_Free(self->table);
+    tp->tp_free((PyObject *)self);
+    Py_DECREF(tp);
+}
+
+/* the calls' precondition: initialised (and not cleared by the garbage collector) */
+static int exchange_live(Exchange *self)
+{
+    if (self->args != NULL) return 1;
+    PyErr_SetString(PyExc_RuntimeError, "Exchange: not initialised");
+    return 0;
+}
+
+/* item k of tuple t as an index into a list of at least n items, else -1 (TypeError set) */
+static Py_ssize_t index_in(PyObject *t, Py_ssize_t k, Py_ssize_t n)
+{
+    const Py_ssize_t i = PyLong_AsSsize_t(PyTuple_GET_ITEM(t, k));
+    if (i >= 0 && i < n) return i;
+    if (!PyErr_Occurred()) PyErr_SetString(PyExc_ValueError, "Exchange: an index out of range");
+    return -1;
+}
+
+static Codec *codec_of(PyObject *o, PyObject *values)
+{
+    if (Py_TYPE(o) != codec_type || !PyList_CheckExact(values) ||
+        PyList_GET_SIZE(values) < ((Codec *)o)->n) {
+        PyErr_SetString(PyExc_TypeError, "Exchange: a C Codec with its values list");
+        return NULL;
+    }
+    return (Codec *)o;
+}
+
+static int frame_id_of(PyObject *o, unsigned long *id)
+{
+    *id = PyLong_AsUnsignedLong(o);
+    if (PyErr_Occurred() || *id >= (1ul << 11)) {
+        PyErr_Clear();
+        PyErr_SetString(PyExc_ValueError, "Exchange: standard frame ids only");
+        return -1;
+    }
+    return 0;
+}
+
+static int exchange_init(Exchange *self, PyObject *args, PyObject *kw)
+{
+    PyObject *bus, *router, *ctrl, *sid, *index, *feeds, *cmds;
+    if (kw != NULL || !PyArg_ParseTuple(args, "OOOOO!O!O!", &bus, &router, &ctrl, &sid,
+                                        &PyTuple_Type, &index, &PyTuple_Type, &feeds,
+                                        &PyTuple_Type, &cmds))
+        return -1;
+    if (self->args != NULL) {
+        PyErr_SetString(PyExc_TypeError, "Exchange: initialised once");
+        return -1;
+    }
+    if (PyTuple_GET_SIZE(index) != 4 || PyTuple_GET_SIZE(feeds) > XF - 1 ||
+        PyTuple_GET_SIZE(cmds) > XF || PyTuple_GET_SIZE(cmds) == 0) {
+        PyErr_SetString(PyExc_ValueError, "Exchange: 4 offsets, <= 15 feeds, 1..16 commands");
+        return -1;
+    }
+    if (frame_id_of(sid, &self->sync_id) < 0) return -1;
+    for (int k = 0; k < 4; k++)
+        if ((self->ix[k] = index_in(index, k, PY_SSIZE_T_MAX)) < 0) return -1;
+    self->nfb = PyTuple_GET_SIZE(feeds);
+    for (Py_ssize_t j = 0; j < self->nfb; j++) {
+        PyObject *e = PyTuple_GET_ITEM(feeds, j);
+        XFeed *f = &self->fb[j];
+        if (!tuple_of(e, 10) || !tuple_of(PyTuple_GET_ITEM(e, 4), 5) ||
+            !tuple_of(PyTuple_GET_ITEM(e, 9), 5)) {
+            PyErr_SetString(PyExc_TypeError, "Exchange: a feed");
+            return -1;
+        }
+        f->node = PyTuple_GET_ITEM(e, 1);
+        f->values = PyTuple_GET_ITEM(e, 3);
+        f->ci = PyTuple_GET_ITEM(e, 6);
+        f->cvalues = PyTuple_GET_ITEM(e, 8);
+        f->cix = PyTuple_GET_ITEM(e, 9);
+        if ((f->joint = index_in(e, 0, PY_SSIZE_T_MAX)) < 0 ||
+            (f->codec = codec_of(PyTuple_GET_ITEM(e, 2), f->values)) == NULL ||
+            (f->ccodec = codec_of(PyTuple_GET_ITEM(e, 7), f->cvalues)) == NULL ||
+            frame_id_of(PyTuple_GET_ITEM(e, 5), &f->id) < 0)
+            return -1;
+        for (int k = 0; k < 5; k++)
+            if ((f->idx[k] = index_in(PyTuple_GET_ITEM(e, 4), k, f->codec->n)) < 0 ||
+                index_in(f->cix, k, f->ccodec->n) < 0)
+                return -1;
+    }
+    self->ncmd = PyTuple_GET_SIZE(cmds);
+    for (Py_ssize_t k = 0; k < self->ncmd; k++) {
+        PyObject *e = PyTuple_GET_ITEM(cmds, k);
+        XCmd *c = &self->cmd[k];
+        if (!tuple_of(e, 7) || !tuple_of(PyTuple_GET_ITEM(e, 2), 3)) {
+            PyErr_SetString(PyExc_TypeError, "Exchange: a command");
+            return -1;
+        }
+        c->values = PyTuple_GET_ITEM(e, 1);
+        c->drive = PyTuple_GET_ITEM(e, 4);
+        c->dvalues = PyTuple_GET_ITEM(e, 6);
+        if ((c->codec = codec_of(PyTuple_GET_ITEM(e, 0), c->values)) == NULL ||
+            (c->dcodec = codec_of(PyTuple_GET_ITEM(e, 5), c->dvalues)) == NULL ||
+            frame_id_of(PyTuple_GET_ITEM(e, 3), &c->id) < 0)
+            return -1;
+        for (int q = 0; q < 3; q++)
+            if ((c->idx[q] = index_in(PyTuple_GET_ITEM(e, 2), q, c->codec->n)) < 0) return -1;
+    }
+    PyMem_Free(self->table); /* (cleared by the collector: its entries are free) */
+    self->cap = 64;
+    if ((self->table = PyMem_Calloc(self->cap, sizeof(XEntry))) == NULL) {
+        PyErr_NoMemory();
+        return -1;
+    }
+    Py_INCREF(bus), Py_INCREF(router), Py_INCREF(ctrl), Py_INCREF(args);
+    self->bus = bus, self->router = router, self->ctrl = ctrl, self->args = args;
+    return 0;
+}
+
+static uint64_t key_hash(const long long *key, Py_ssize_t n3)
+{
+    uint64_t h = 0x9e3779b97f4a7c15ull ^ (uint64_t)n3;
+    for (Py_ssize_t i = 0; i < n3; i++) {
+        h ^= (uint64_t)key[i];
+        h *= 0xff51afd7ed558ccdull;
+        h ^= h >> 32;
+    }
+    return h;
+}
+
+static int table_put(Exchange *self, uint64_t h, const long long *key, Py_ssize_t n3, PyObject *p)
+{
+    if (2 * (self->used + 1) > self->cap) { /* grow: rehash into twice the slots */
+        const size_t cap = 2 * self->cap;
+        XEntry *t = PyMem_Calloc(cap, sizeof(XEntry));
+        if (t == NULL) return -1;
+        for (size_t i = 0; i < self->cap; i++)
+            if (self->table[i].p != NULL) {
+                size_t j = self->table[i].hash & (cap - 1);
+                while (t[j].p != NULL) j = (j + 1) & (cap - 1);
+                t[j] = self->table[i];
+            }
+        PyMem_Free(self->table);
+        self->table = t;
+        self->cap = cap;
+    }
+    long long *k = PyMem_Malloc(n3 * sizeof(long long));
+    if (k == NULL) return -1;
+    memcpy(k, key, n3 * sizeof(long long));
+    size_t j = h & (self->cap - 1);
+    while (self->table[j].p != NULL) j = (j + 1) & (self->cap - 1);
+    Py_INCREF(p);
+    self->table[j] = (XEntry){h, n3, k, p};
+    self->used++;
+    return 0;
+}
+
+/* the bus's pattern for key (a borrowed reference), NULL when it has none (or an error) */
+static PyObject *find_pattern(Exchange *self, const long long *key, Py_ssize_t n3)
+{
+    const uint64_t h = key_hash(key, n3);
+    for (size_t j = h & (self->cap - 1); self->table[j].p != NULL; j = (j + 1) & (self->cap - 1)) {
+        const XEntry *e = &self->table[j];
+        if (e->hash == h && e->n3 == n3 && !memcmp(e->key, key, n3 * sizeof(long long)))
+            return e->p;
+    }
+    /* not mirrored yet: the bus's dict (the tuple CanBus._advance_fast_py looks up) */
+    PyObject *pk = PyTuple_New(n3), *patterns, *p = NULL;
+    if (pk == NULL) return NULL;
+    for (Py_ssize_t i = 0; i < n3; i++) {
+        PyObject *x = PyLong_FromLongLong(key[i]);
+        if (x == NULL) {
+            Py_DECREF(pk);
+            return NULL;
+        }
+        PyTuple_SET_ITEM(pk, i, x);
+    }
+    if ((patterns = aget(self->bus, &A__patterns)) != NULL) {
+        if (PyDict_CheckExact(patterns)) p = PyDict_GetItemWithError(patterns, pk);
+        if (p != NULL && table_put(self, h, key, n3, p) < 0) p = NULL;
+        Py_DECREF(patterns);
+    }
+    Py_DECREF(pk);
+    return p;
+}
+
+/* 1 when the bus takes a batch sent at t on the fast path up to lim: idle, nothing batched,
+ * no listeners, the batch time (Batch.now) the bus time, now <= t <= lim; *now the bus
+ * time.  0 when not, -1 on an error. */
+static int bus_ready(Exchange *self, long long t, long long lim, long long *now)
+{
+    PyObject *bus = self->bus, *v;
+    int ok = 1, r = 1;
+    *now = aget_ll(bus, &A__now_ns, &ok);
+    if (!ok) return -1;
+    if (t < *now || lim < t) return 0;
+    Attr *lists[3] = {&A__batch_msgs, &A__batch_key, &A_listeners};
+    for (int k = 0; k < 3 && r == 1; k++) {
+        if ((v = aget(bus, lists[k])) == NULL) return -1;
+        r = PyList_CheckExact(v) && PyList_GET_SIZE(v) == 0;
+        Py_DECREF(v);
+    }
+    if (r == 1) {
+        if ((v = aget(bus, &A__idle)) == NULL) return -1;
+        r = v == Py_True;
+        Py_DECREF(v);
+    }
+    if (r == 1) {
+        if ((v = aget(bus, &A__batch)) == NULL) return -1;
+        r = Py_TYPE(v) == batch_type && ((Batch *)v)->now == *now;
+        Py_DECREF(v);
+    }
+    return r;
+}
+
+/* The batch fr[0..n) sent at t on the ready bus: its cached pattern, delivered by lim, with
+ * the order and ends tuples (new references) -- 1, or 0 when there is none (nothing
+ * changed), -1 on an error. */
+static int lookup(Exchange *self, const XFrame *fr, Py_ssize_t n, long long t, long long now,
+                  long long lim, PyObject **p, PyObject **order, PyObject **ends)
+{
+    long long key[3 * XF];
+    int ok = 1;
+    for (Py_ssize_t k = 0; k < n; k++) { /* CanBus._send_fast's pattern entry */
+        key[3 * k] = t - now;
+        key[3 * k + 1] = (long long)fr[k].id << 21;
+        key[3 * k + 2] = classic_bits(fr[k].id, 0, fr[k].d, fr[k].len);
+    }
+    *p = find_pattern(self, key, 3 * n);
+    if (*p == NULL) return PyErr_Occurred() ? -1 : 0;
+    const long long last = aget_ll(*p, &A_last, &ok);
+    if (!ok) return -1;
+    if (now + last > lim) return 0; /* runs past the advance: the Python path */
+    if ((*order = aget(*p, &A_order)) == NULL) return -1;
+    if ((*ends = aget(*p, &A_ends)) == NULL) {
+        Py_CLEAR(*order);
+        return -1;
+    }
+    const int fits = pattern_fits(*order, *ends, n);
+    if (fits <= 0) {
+        Py_CLEAR(*order);
+        Py_CLEAR(*ends);
+    }
+    return fits;
+}
+
+/* the replay's bus side (apply without the Messages): the bus advanced to lim_obj, the
+ * pattern counted, delivered_ns; returns the delivery times (a new list) or NULL */
+static PyObject *replay_counts(Exchange *self, PyObject *lim_obj, long long now, PyObject *p,
+                               PyObject *ends)
+{
+    int ok = 1;
+    const Py_ssize_t n = PyTuple_GET_SIZE(ends);
+    const long long last = aget_ll(p, &A_last, &ok);
+    PyObject *out_ns;
+    if (!ok || bus_to(self->bus, lim_obj) < 0 || (out_ns = PyList_New(n)) == NULL) return NULL;
+    for (Py_ssize_t j = 0; j < n; j++) {
+        PyObject *e = PyLong_FromLongLong(now + as_ll(PyTuple_GET_ITEM(ends, j)));
+        if (e == NULL) {
+            Py_DECREF(out_ns);
+            return NULL;
+        }
+        PyList_SET_ITEM(out_ns, j, e);
+    }
+    if (add_pattern(self->bus, p, now, last) < 0 || aset(self->bus, &A_delivered_ns, out_ns) < 0) {
+        Py_DECREF(out_ns);
+        return NULL;
+    }
+    return out_ns;
+}
+
+/* the doubles of a values list (pack's input); -1 when an item is not a number (cleared) */
+static int doubles(PyObject *values, Py_ssize_t n, double *v)
+{
+    for (Py_ssize_t i = 0; i < n; i++) {
+        v[i] = PyFloat_AsDouble(PyList_GET_ITEM(values, i));
+        if (v[i] == -1.0 && PyErr_Occurred()) {
+            PyErr_Clear();
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* codec.decode(d, values) then store(...): a decode error counts in node.rx_errors */
+static int receive(Codec *codec, const XFrame *f, PyObject *values, PyObject *node)
+{
+    if (decode_raw(codec, f->d, f->len, values) == 0) return 1;
+    if (!PyErr_ExceptionMatches(PyExc_ValueError)) return -1;
+    PyErr_Clear();
+    return aadd_ll(node, &A_rx_errors, 1) < 0 ? -1 : 0;
+}
+
+static PyObject *exchange_feedback(Exchange *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (!exchange_live(self)) return NULL;
+    if (nargs != 4) {
+        PyErr_SetString(PyExc_TypeError, "feedback(t_ns, t_limit, mech_y, elec_y)");
+        return NULL;
+    }
+    XFrame fr[XF];
+    PyObject *vals[XF - 1][5] = {{NULL}}, *p, *order = NULL, *ends = NULL, *out_ns = NULL;
+    PyObject *result = NULL;
+    long long now;
+    const long long t = as_ll(args[0]), lim = as_ll(args[1]);
+    if (PyErr_Occurred()) return NULL;
+    int r = bus_ready(self, t, lim, &now);
+    if (r < 0) goto fail;
+    if (r == 0) goto bail;
+    fr[0].id = self->sync_id; /* the SYNC: no data */
+    fr[0].len = 0;
+    fr[0].clamped = 0;
+    for (Py_ssize_t j = 0; j < self->nfb; j++) { /* drive_feedback's frame, not yet stored */
+        XFeed *f = &self->fb[j];
+        double v[64];
+        if (drive_check_timeout(f->node, t) < 0) goto fail; /* idempotent at t */
+        const int en = atruth(f->node, &A_enabled), fa = atruth(f->node, &A_fault),
+                  to = atruth(f->node, &A_timed_out);
+        if (en < 0 || fa < 0 || to < 0) goto fail;
+        const long st = (en ? 0x01 : 0) | (fa ? 0x02 : 0) | (to ? 0x04 : 0);
+        PyObject *src[4] = {args[2], args[2], args[3], args[3]};
+        for (int k = 0; k < 4; k++)
+            if ((vals[j][k] = PySequence_GetItem(src[k], self->ix[k] + f->joint)) == NULL)
+                goto fail;
+        if ((vals[j][4] = PyLong_FromLong(st)) == NULL) goto fail;
+        if (doubles(f->values, f->codec->n, v) < 0) goto bail;
+        for (int k = 0; k < 5; k++) {
+            v[f->idx[k]] = PyFloat_AsDouble(vals[j][k]);
+            if (v[f->idx[k]] == -1.0 && PyErr_Occurred()) {
+                PyErr_Clear();
+                goto bail;
+            }
+        }
+        if (pack(f->codec, v, fr[j + 1].d, &fr[j + 1].clamped) >= 0) goto bail; /* a NaN */
+        fr[j + 1].id = f->id;
+        fr[j + 1].len = f->codec->length;
+    }
+    r = lookup(self, fr, 1 + self->nfb, t, now, lim, &p, &order, &ends);
+    if (r < 0) goto fail;
+    if (r == 0) goto bail;
+    /* the hit: from here on the nodes and the bus change */
+    for (Py_ssize_t j = 0; j < self->nfb; j++) {
+        XFeed *f = &self->fb[j];
+        if (count_clamped(f->codec, fr[j + 1].clamped) < 0) goto fail;
+        for (int k = 0; k < 5; k++) /* v[idx] = q, qd, tau, winding temperature, status */
+            if (PyList_SetItem(f->values, f->idx[k], Py_NewRef(vals[j][k])) < 0) goto fail;
+    }
+    if ((out_ns = replay_counts(self, args[1], now, p, ends)) == NULL) goto fail;
+    long nb = 0;
+    for (Py_ssize_t j = 0; j < PyTuple_GET_SIZE(order); j++) { /* route, in delivery order */
+        const Py_ssize_t k = PyLong_AsSsize_t(PyTuple_GET_ITEM(order, j));
+        if (k == 0) { /* the SYNC: a broadcast id */
+            nb++;
+            continue;
+        }
+        XFeed *f = &self->fb[k - 1];
+        const int d = receive(f->ccodec, &fr[k], f->cvalues, self->ctrl);
+        PyObject *t_j = PyList_GET_ITEM(out_ns, j); /* its delivery time */
+        if (d < 0 || (d && ctrl_store(self->ctrl, f->ci, f->cvalues, f->cix, t_j) < 0)) goto fail;
+    }
+    if (nb && aadd_ll(self->router, &A_broadcast, nb) < 0) goto fail;
+    result = Py_True;
+    self->hits++;
+    goto done;
+bail:
+    result = Py_False;
+    self->declined++;
+    goto done;
+fail:
+    result = NULL;
+done:
+    Py_XINCREF(result);
+    for (Py_ssize_t j = 0; j < XF - 1; j++)
+        for (int k = 0; k < 5; k++) Py_XDECREF(vals[j][k]);
+    Py_XDECREF(order);
+    Py_XDECREF(ends);
+    Py_XDECREF(out_ns);
+    return result;
+}
+
+static PyObject *exchange_commands(Exchange *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (!exchange_live(self)) return NULL;
+    if (nargs != 4) {
+        PyErr_SetString(PyExc_TypeError, "commands(cmd, enable, t_ns, t_limit)");
+        return NULL;
+    }
+    XFrame fr[XF];
+    PyObject *seq = NULL, *counters = NULL, *en = NULL, *p, *order = NULL, *ends = NULL;
+    PyObject *out_ns = NULL, *result = NULL;
+    long long now, cv[XF];
+    const int enable = PyObject_IsTrue(args[1]);
+    const long long t = as_ll(args[2]), lim = as_ll(args[3]);
+    if (enable < 0 || PyErr_Occurred()) return NULL;
+    int r = bus_ready(self, t, lim, &now);
+    if (r < 0) goto fail;
+    if (r == 0) goto bail;
+    if ((seq = PySequence_Fast(args[0], "commands: cmd")) == NULL) goto fail;
+    if ((counters = aget(self->ctrl, &A__counter)) == NULL) goto fail;
+    if (PySequence_Fast_GET_SIZE(seq) != self->ncmd || !PyList_CheckExact(counters) ||
+        PyList_GET_SIZE(counters) < self->ncmd)
+        goto bail; /* the Python path raises its error */
+    for (Py_ssize_t k = 0; k < self->ncmd; k++) { /* ctrl_commands' frame, not yet stored */
+        XCmd *c = &self->cmd[k];
+        double v[64];
+        cv[k] = as_ll(PyList_GET_ITEM(counters, k));
+        if (cv[k] == -1 && PyErr_Occurred()) {
+            PyErr_Clear();
+            goto bail;
+        }
+        if (doubles(c->values, c->codec->n, v) < 0) goto bail;
+        v[c->idx[0]] = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(seq, k));
+        if (v[c->idx[0]] == -1.0 && PyErr_Occurred()) {
+            PyErr_Clear();
+            goto bail;
+        }
+        v[c->idx[1]] = enable ? 1.0 : 0.0;
+        v[c->idx[2]] = (double)cv[k];
+        if (pack(c->codec, v, fr[k].d, &fr[k].clamped) >= 0) goto bail; /* a NaN */
+        fr[k].id = c->id;
+        fr[k].len = c->codec->length;
+    }
+    r = lookup(self, fr, self->ncmd, t, now, lim, &p, &order, &ends);
+    if (r < 0) goto fail;
+    if (r == 0) goto bail;
+    /* the hit: from here on the nodes and the bus change */
+    if ((en = PyFloat_FromDouble(enable ? 1.0 : 0.0)) == NULL) goto fail;
+    for (Py_ssize_t k = 0; k < self->ncmd; k++) {
+        XCmd *c = &self->cmd[k];
+        /* v[it] = tau_cmd[k]; v[ie] = en; v[ic] = counters[k]; counters[k] = c + 1 & 15 */
+        if (count_clamped(c->codec, fr[k].clamped) < 0 ||
+            PyList_SetItem(c->values, c->idx[0], Py_NewRef(PySequence_Fast_GET_ITEM(seq, k))) < 0 ||
+            PyList_SetItem(c->values, c->idx[1], Py_NewRef(en)) < 0 ||
+            PyList_SetItem(c->values, c->idx[2], Py_NewRef(PyList_GET_ITEM(counters, k))) < 0)
+            goto fail;
+        PyObject *c1 = PyLong_FromLongLong((cv[k] + 1) & 15);
+        if (c1 == NULL || PyList_SetItem(counters, k, c1) < 0) goto fail; /* steals c1 */
+    }
+    if ((out_ns = replay_counts(self, args[3], now, p, ends)) == NULL) goto fail;
+    for (Py_ssize_t j = 0; j < PyTuple_GET_SIZE(order); j++) { /* route, in delivery order */
+        XCmd *c = &self->cmd[PyLong_AsSsize_t(PyTuple_GET_ITEM(order, j))];
+        const int d = receive(c->dcodec, &fr[c - self->cmd], c->dvalues, c->drive);
+        if (d < 0 || (d && drive_store(c->drive, c->dvalues, PyList_GET_ITEM(out_ns, j)) < 0))
+            goto fail;
+    }
+    result = Py_True;
+    self->hits++;
+    goto done;
+bail:
+    result = Py_False;
+    self->declined++;
+    goto done;
+fail:
+    result = NULL;
+done:
+    Py_XINCREF(result);
+    Py_XDECREF(seq);
+    Py_XDECREF(counters);
+    Py_XDECREF(en);
+    Py_XDECREF(order);
+    Py_XDECREF(ends);
+    Py_XDECREF(out_ns);
+    return result;
+}
+
+static PyObject *exchange_patterns(Exchange *self, void *closure)
+{
+    (void)closure;
+    return PyLong_FromSize_t(self->used);
+}
+
+static PyMethodDef exchange_methods[] = {
+    {"feedback", (PyCFunction)(void (*)(void))exchange_feedback, METH_FASTCALL,
+     "feedback(t_ns, t_limit, mech_y, elec_y) -> bool: SYNC + feedback sent and delivered"},
+    {"commands", (PyCFunction)(void (*)(void))exchange_commands, METH_FASTCALL,
+     "commands(cmd, enable, t_ns, t_limit) -> bool: the commands sent and delivered"},
+    {NULL, NULL, 0, NULL}};
+
+static PyGetSetDef exchange_getset[] = {
+    {"patterns", (getter)exchange_patterns, NULL, "patterns mirrored in the C table", NULL},
+    {NULL, NULL, NULL, NULL, NULL}};
+
+static PyMemberDef exchange_members[] = {
+    {"hits", T_LONGLONG, offsetof(Exchange, hits), READONLY, "calls done in C"},
+    {"declined", T_LONGLONG, offsetof(Exchange, declined), READONLY,
+     "calls left to the Python path"},
+    {NULL, 0, 0, 0, NULL}};
+
+static PyType_Slot exchange_slots[] = {
+    {Py_tp_init, exchange_init},       {Py_tp_dealloc, exchange_dealloc},
+    {Py_tp_traverse, exchange_traverse}, {Py_tp_clear, exchange_clear},
+    {Py_tp_methods, exchange_methods}, {Py_tp_getset, exchange_getset},
+    {Py_tp_members, exchange_members},
+    {Py_tp_new, PyType_GenericNew},    {0, NULL}};
+
+static PyType_Spec exchange_spec = {"_can_frames.Exchange", sizeof(Exchange), 0,
+                                    Py_TPFLAGS_DEFAULT | Py_TPFLAGS_HAVE_GC, exchange_slots};
+
 static PyMethodDef methods[] = {
     {"schedule", (PyCFunction)(void (*)(void))schedule, METH_FASTCALL,
      "the exact schedule of a batch on an idle bus (see the source)"},
@@ -1863,7 +2542,7 @@ static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_can_frames", NULL, 
 
 PyMODINIT_FUNC PyInit__can_frames(void)
 {
-    PyObject *m, *batch, *codec;
+    PyObject *m, *batch, *codec, *exchange;
     s_id = PyUnicode_InternFromString("arbitration_id");
     s_data = PyUnicode_InternFromString("data");
     s_ext = PyUnicode_InternFromString("is_extended_id");
@@ -1872,7 +2551,7 @@ PyMODINIT_FUNC PyInit__can_frames(void)
     s_fd = PyUnicode_InternFromString("is_fd");
     s_brs = PyUnicode_InternFromString("bitrate_switch");
     if (!s_id || !s_data || !s_ext || !s_rtr || !s_err || !s_fd || !s_brs) return NULL;
-    if (intern_attrs() < 0) return NULL;
+    if (intern_attrs() < 0 || intern_attr(&A_broadcast) < 0) return NULL;
     init_tables();
     m = PyModule_Create(&module);
     if (m == NULL) return NULL;
@@ -1882,9 +2561,17 @@ PyMODINIT_FUNC PyInit__can_frames(void)
         Py_DECREF(m);
         return NULL;
     }
+    batch_type = (PyTypeObject *)batch;
     codec = PyType_FromSpec(&codec_spec);
     if (codec == NULL || PyModule_AddObject(m, "Codec", codec) < 0) {
         Py_XDECREF(codec);
+        Py_DECREF(m);
+        return NULL;
+    }
+    codec_type = (PyTypeObject *)codec;
+    exchange = PyType_FromSpec(&exchange_spec);
+    if (exchange == NULL || PyModule_AddObject(m, "Exchange", exchange) < 0) {
+        Py_XDECREF(exchange);
         Py_DECREF(m);
         return NULL;
     }

@@ -14,6 +14,7 @@ from cosim import devices
 from cosim.can_db import DeviceCanDesc, DriveDesc, dbc_text
 from cosim.component import Port, flat_size
 from cosim.master import Master
+from cosim.results import read_run
 from cosim.scenario import CanBusSpec, parse_scenario
 
 N = 4
@@ -125,3 +126,23 @@ def test_the_main_board_reads_the_cop_inputs_from_the_mechanics(tmp_path, quad):
     assert {"foot_x", "crutch_x", "cop_x"} <= set(ports)
     off = 3 * N + 2  # q, qd, tau_meas, then foot_x[2] (contract order)
     assert m.ctrl.u[off] == 0.35  # crutch_x: the mock's value, not the FMU start value 0.3
+
+
+def test_four_drives_overloaded_bus_the_c_exchange_equals_the_python_path(
+    tmp_path, quad, monkeypatch
+):
+    # an overloaded bus is never idle at the step's batch: the exchange (can_links.py
+    # fast_exchange) declines and the Python path runs -- with the same results
+    runs, summaries = [], []
+    for python in (False, True):
+        if python:
+            monkeypatch.setenv("EXOCOSIM_PYTHON_CAN_EXCHANGE", "1")
+        stats = run(tmp_path, {})
+        res = read_run(tmp_path / "quad.mcap")
+        summary = res.last_json("/summary")
+        summary.pop("wall_s"), summary.pop("rtf")
+        runs.append((stats, {k: td.values.copy() for k, td in res.topics.items()}))
+        summaries.append(summary)
+    (a, ta), (b, tb) = runs
+    assert a == b and summaries[0] == summaries[1] and a["late"] > 100
+    assert ta.keys() == tb.keys() and all((ta[k] == tb[k]).all() for k in ta)
