@@ -59,6 +59,13 @@ static int dset(PyObject *d, int k, double v)
     return r;
 }
 
+/* obj.<a>(args[1..n]) as a method call (no bound method object); args[0] is set to obj */
+static PyObject *call_method(PyObject *obj, Attr *a, PyObject **args, size_t n)
+{
+    args[0] = obj;
+    return PyObject_VectorcallMethod(a->name, args, n + 1, NULL);
+}
+
 /* obj.<a>(args...) */
 static PyObject *call(PyObject *obj, Attr *a, PyObject *const *args, size_t n)
 {
@@ -212,12 +219,12 @@ static PyObject *tail(PyObject *sys, PyObject *bat, PyObject *ps, double *pv, Py
     Py_DECREF(a3[3]);
     if (tmp == NULL) goto done;
     Py_CLEAR(tmp);
-    PyObject *a4[4] = {t_obj, NULL, NULL, NULL};
-    a4[1] = PyFloat_FromDouble(v_bus);
-    a4[2] = PyFloat_FromDouble(t_amb);
-    a4[3] = PyFloat_FromDouble(f_skin);
-    if (a4[1] && a4[2] && a4[3]) tmp = call(native, &A_update, a4, 4);
-    for (int k = 1; k < 4; k++) Py_XDECREF(a4[k]);
+    PyObject *a4[5] = {NULL, t_obj, NULL, NULL, NULL}; /* native.update(t, v_bus, ...) */
+    a4[2] = PyFloat_FromDouble(v_bus);
+    a4[3] = PyFloat_FromDouble(t_amb);
+    a4[4] = PyFloat_FromDouble(f_skin);
+    if (a4[2] && a4[3] && a4[4]) tmp = call_method(native, &A_update, a4, 4);
+    for (int k = 2; k < 5; k++) Py_XDECREF(a4[k]);
     if (tmp == NULL) goto done;
     Py_CLEAR(tmp);
     if (aset_d(sys, &A__v_bus, v_bus) < 0 || aset_d(sys, &A__i_b, i_b) < 0) goto done;
@@ -283,8 +290,8 @@ static PyObject *step(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
     }
     const int cut = atruth(bat, &A__cutoff);
     if (cut < 0 || (u = aget(sys, &A_u)) == NULL || (vb = aget(sys, &A__v_bus)) == NULL) goto done;
-    PyObject *aa[3] = {u, cut ? Py_False : Py_True, vb}; /* enabled = not bat.cutoff */
-    if ((r = call(native, &A_actuators, aa, 3)) == NULL) goto done;
+    PyObject *aa[4] = {NULL, u, cut ? Py_False : Py_True, vb}; /* enabled = not bat.cutoff */
+    if ((r = call_method(native, &A_actuators, aa, 3)) == NULL) goto done;
     if (r == Py_None) { /* a non-finite input: the Python loop reports it */
         res = Py_False;
         goto done;

@@ -269,12 +269,24 @@ static Py_ssize_t segment(const double *w, Py_ssize_t n, double x)
     return lo - 1;
 }
 
-static PyObject *joints_actuators(Joints *self, PyObject *args)
+/* the doubles of n positional arguments: 0, or -1 (an error set) */
+static int args_d(PyObject *const *args, Py_ssize_t n, double *out)
 {
-    PyObject *u;
-    int enabled;
+    for (Py_ssize_t k = 0; k < n; k++)
+        if ((out[k] = PyFloat_AsDouble(args[k])) == -1.0 && PyErr_Occurred()) return -1;
+    return 0;
+}
+
+static PyObject *joints_actuators(Joints *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (nargs != 3 || !PyList_Check(args[0])) {
+        PyErr_SetString(PyExc_TypeError, "actuators(u: list, enabled, v_bus)");
+        return NULL;
+    }
+    PyObject *u = args[0];
+    const int enabled = PyObject_IsTrue(args[1]);
     double v_bus;
-    if (!PyArg_ParseTuple(args, "O!pd", &PyList_Type, &u, &enabled, &v_bus)) return NULL;
+    if (enabled < 0 || args_d(args + 2, 1, &v_bus) < 0) return NULL;
     const Py_ssize_t n = self->n;
     if (PyList_GET_SIZE(u) < 3 * n) {
         PyErr_SetString(PyExc_ValueError, "actuators: u too short");
@@ -373,10 +385,15 @@ static PyObject *joints_actuators(Joints *self, PyObject *args)
 
 static double item(PyObject *list, Py_ssize_t i) { return PyFloat_AsDouble(PyList_GET_ITEM(list, i)); }
 
-static PyObject *joints_update(Joints *self, PyObject *args)
+static PyObject *joints_update(Joints *self, PyObject *const *args, Py_ssize_t nargs)
 {
-    double t, v_bus, t_amb, f_skin;
-    if (!PyArg_ParseTuple(args, "dddd", &t, &v_bus, &t_amb, &f_skin)) return NULL;
+    double a[4];
+    if (nargs != 4) {
+        PyErr_SetString(PyExc_TypeError, "update(t, v_bus, t_amb, f_skin)");
+        return NULL;
+    }
+    if (args_d(args, 4, a) < 0) return NULL;
+    const double t = a[0], v_bus = a[1], t_amb = a[2], f_skin = a[3];
     const Py_ssize_t n = self->n;
     const double h = self->h;
     PyObject **L = self->lists, *y = self->y;
@@ -440,9 +457,9 @@ static PyObject *joints_update(Joints *self, PyObject *args)
 }
 
 static PyMethodDef joints_methods[] = {
-    {"actuators", (PyCFunction)joints_actuators, METH_VARARGS,
+    {"actuators", (PyCFunction)(void (*)(void))joints_actuators, METH_FASTCALL,
      "actuators(u, enabled, v_bus) -> (p_bus, p_drive, p_gear, p_cu, p_fr, p_mech) or None"},
-    {"update", (PyCFunction)joints_update, METH_VARARGS,
+    {"update", (PyCFunction)(void (*)(void))joints_update, METH_FASTCALL,
      "update(t, v_bus, t_amb, f_skin): slow states and per-joint outputs of the step"},
     {NULL}};
 
