@@ -10,10 +10,11 @@ co-simulation runs the alone loops' next chunk), so all see the same machine sta
 virtual machine's speed changes by up to ~2x within a minute (2026-12-14: the floor's loop
 at 71-151 us per step between runs), so ratios of separate runs scatter (pairs of adjacent
 runs 0.56-0.84 in one bench run) while the interleaved ratio held 0.74-0.76 through those
-states.  Then three separate runs alternate ``--repeats`` times, for the whole-run timings
-(initialization included) and the spread: the median of the pairs (a co-simulation run and
-the alone run right after it) and the best of each (which can pair a run of a fast phase
-with one of a slow phase):
+states (session 9's tree; with the C CAN exchange of session 10: 0.80-0.87, median ~0.83,
+docs/decisions.md).  Then three separate runs alternate ``--repeats`` times, for the
+whole-run timings (initialization included) and the spread: the median of the pairs (a
+co-simulation run and the alone run right after it) and the best of each (which can pair a
+run of a fast phase with one of a slow phase):
 
 1. full co-simulation (Exudyn + electrical + controller FMU + CAN + MCAP recording +
    online checks) of the scenario for ``--seconds`` simulated seconds; its mechanics' steps
@@ -40,7 +41,9 @@ outside both, on both sides.
 4. the co-simulation again with the phases of the master's step timed at the master's own
    calls (`_instrument`), for µs per step per phase; the wrappers' own cost is estimated
    (`_wrapper_ns`, it differs in the loop) and the remainder is the master's loop, the
-   online checks and the cycle metrics.
+   online checks and the cycle metrics.  Where the C exchange runs (cosim/can_links.py
+   fast_exchange) its two calls are the CAN phases "(C)"; the steps it declines show
+   under the Python path's phases.
 
 Every ratio is also given from the main thread's CPU time of the same runs (less sensitive
 to the virtual machine's stolen time: see ``Timing``).  Reported as ratios measured in this

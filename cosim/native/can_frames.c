@@ -2015,11 +2015,16 @@ static void exchange_dealloc(Exchange *self)
     Py_DECREF(tp);
 }
 
-/* the calls' precondition: initialised (and not cleared by the garbage collector) */
-static int exchange_live(Exchange *self)
+/* the calls' precondition: initialised (and not cleared by the garbage collector), four
+ * arguments (usage: the call's signature for the error) */
+static int exchange_call_ok(Exchange *self, Py_ssize_t nargs, const char *usage)
 {
-    if (self->args != NULL) return 1;
-    PyErr_SetString(PyExc_RuntimeError, "Exchange: not initialised");
+    if (self->args == NULL) {
+        PyErr_SetString(PyExc_RuntimeError, "Exchange: not initialised");
+        return 0;
+    }
+    if (nargs == 4) return 1;
+    PyErr_SetString(PyExc_TypeError, usage);
     return 0;
 }
 
@@ -2299,21 +2304,27 @@ static int receive(Codec *codec, const XFrame *f, PyObject *values, PyObject *no
     return aadd_ll(node, &A_rx_errors, 1) < 0 ? -1 : 0;
 }
 
+/* a call's result: 1 done in C (True), 0 declined (False), -1 an error (NULL); counted */
+static PyObject *outcome(Exchange *self, int res)
+{
+    if (res < 0) return NULL;
+    if (res) self->hits++;
+    else self->declined++;
+    return Py_NewRef(res ? Py_True : Py_False);
+}
+
 static PyObject *exchange_feedback(Exchange *self, PyObject *const *args, Py_ssize_t nargs)
 {
-    if (!exchange_live(self)) return NULL;
-    if (nargs != 4) {
-        PyErr_SetString(PyExc_TypeError, "feedback(t_ns, t_limit, mech_y, elec_y)");
-        return NULL;
-    }
+    if (!exchange_call_ok(self, nargs, "feedback(t_ns, t_limit, mech_y, elec_y)")) return NULL;
     XFrame fr[XF];
     PyObject *vals[XF - 1][5] = {{NULL}}, *p, *order = NULL, *ends = NULL, *out_ns = NULL;
-    PyObject *result = NULL;
+    PyObject *result;
+    int res = -1; /* 1 done, 0 declined, -1 an error */
     long long now;
     const long long t = as_ll(args[0]), lim = as_ll(args[1]);
     if (PyErr_Occurred()) return NULL;
     int r = bus_ready(self, t, lim, &now);
-    if (r < 0) goto fail;
+    if (r < 0) goto done;
     if (r == 0) goto bail;
     fr[0].id = self->sync_id; /* the SYNC: no data */
     fr[0].len = 0;
@@ -2321,16 +2332,16 @@ static PyObject *exchange_feedback(Exchange *self, PyObject *const *args, Py_ssi
     for (Py_ssize_t j = 0; j < self->nfb; j++) { /* drive_feedback's frame, not yet stored */
         XFeed *f = &self->fb[j];
         double v[64];
-        if (drive_check_timeout(f->node, t) < 0) goto fail; /* idempotent at t */
+        if (drive_check_timeout(f->node, t) < 0) goto done; /* idempotent at t */
         const int en = atruth(f->node, &A_enabled), fa = atruth(f->node, &A_fault),
                   to = atruth(f->node, &A_timed_out);
-        if (en < 0 || fa < 0 || to < 0) goto fail;
+        if (en < 0 || fa < 0 || to < 0) goto done;
         const long st = (en ? 0x01 : 0) | (fa ? 0x02 : 0) | (to ? 0x04 : 0);
         PyObject *src[4] = {args[2], args[2], args[3], args[3]};
         for (int k = 0; k < 4; k++)
             if ((vals[j][k] = PySequence_GetItem(src[k], self->ix[k] + f->joint)) == NULL)
-                goto fail;
-        if ((vals[j][4] = PyLong_FromLong(st)) == NULL) goto fail;
+                goto done;
+        if ((vals[j][4] = PyLong_FromLong(st)) == NULL) goto done;
         if (doubles(f->values, f->codec->n, v) < 0) goto bail;
         for (int k = 0; k < 5; k++) {
             v[f->idx[k]] = PyFloat_AsDouble(vals[j][k]);
@@ -2344,16 +2355,16 @@ static PyObject *exchange_feedback(Exchange *self, PyObject *const *args, Py_ssi
         fr[j + 1].len = f->codec->length;
     }
     r = lookup(self, fr, 1 + self->nfb, t, now, lim, &p, &order, &ends);
-    if (r < 0) goto fail;
+    if (r < 0) goto done;
     if (r == 0) goto bail;
     /* the hit: from here on the nodes and the bus change */
     for (Py_ssize_t j = 0; j < self->nfb; j++) {
         XFeed *f = &self->fb[j];
-        if (count_clamped(f->codec, fr[j + 1].clamped) < 0) goto fail;
+        if (count_clamped(f->codec, fr[j + 1].clamped) < 0) goto done;
         for (int k = 0; k < 5; k++) /* v[idx] = q, qd, tau, winding temperature, status */
-            if (PyList_SetItem(f->values, f->idx[k], Py_NewRef(vals[j][k])) < 0) goto fail;
+            if (PyList_SetItem(f->values, f->idx[k], Py_NewRef(vals[j][k])) < 0) goto done;
     }
-    if ((out_ns = replay_counts(self, args[1], now, p, ends)) == NULL) goto fail;
+    if ((out_ns = replay_counts(self, args[1], now, p, ends)) == NULL) goto done;
     long nb = 0;
     for (Py_ssize_t j = 0; j < PyTuple_GET_SIZE(order); j++) { /* route, in delivery order */
         const Py_ssize_t k = PyLong_AsSsize_t(PyTuple_GET_ITEM(order, j));
@@ -2364,20 +2375,15 @@ static PyObject *exchange_feedback(Exchange *self, PyObject *const *args, Py_ssi
         XFeed *f = &self->fb[k - 1];
         const int d = receive(f->ccodec, &fr[k], f->cvalues, self->ctrl);
         PyObject *t_j = PyList_GET_ITEM(out_ns, j); /* its delivery time */
-        if (d < 0 || (d && ctrl_store(self->ctrl, f->ci, f->cvalues, f->cix, t_j) < 0)) goto fail;
+        if (d < 0 || (d && ctrl_store(self->ctrl, f->ci, f->cvalues, f->cix, t_j) < 0)) goto done;
     }
-    if (nb && aadd_ll(self->router, &A_broadcast, nb) < 0) goto fail;
-    result = Py_True;
-    self->hits++;
+    if (nb && aadd_ll(self->router, &A_broadcast, nb) < 0) goto done;
+    res = 1;
     goto done;
 bail:
-    result = Py_False;
-    self->declined++;
-    goto done;
-fail:
-    result = NULL;
+    res = 0;
 done:
-    Py_XINCREF(result);
+    result = outcome(self, res);
     for (Py_ssize_t j = 0; j < XF - 1; j++)
         for (int k = 0; k < 5; k++) Py_XDECREF(vals[j][k]);
     Py_XDECREF(order);
@@ -2388,23 +2394,20 @@ done:
 
 static PyObject *exchange_commands(Exchange *self, PyObject *const *args, Py_ssize_t nargs)
 {
-    if (!exchange_live(self)) return NULL;
-    if (nargs != 4) {
-        PyErr_SetString(PyExc_TypeError, "commands(cmd, enable, t_ns, t_limit)");
-        return NULL;
-    }
+    if (!exchange_call_ok(self, nargs, "commands(cmd, enable, t_ns, t_limit)")) return NULL;
     XFrame fr[XF];
     PyObject *seq = NULL, *counters = NULL, *en = NULL, *p, *order = NULL, *ends = NULL;
-    PyObject *out_ns = NULL, *result = NULL;
+    PyObject *out_ns = NULL, *result;
+    int res = -1; /* 1 done, 0 declined, -1 an error */
     long long now, cv[XF];
     const int enable = PyObject_IsTrue(args[1]);
     const long long t = as_ll(args[2]), lim = as_ll(args[3]);
     if (enable < 0 || PyErr_Occurred()) return NULL;
     int r = bus_ready(self, t, lim, &now);
-    if (r < 0) goto fail;
+    if (r < 0) goto done;
     if (r == 0) goto bail;
-    if ((seq = PySequence_Fast(args[0], "commands: cmd")) == NULL) goto fail;
-    if ((counters = aget(self->ctrl, &A__counter)) == NULL) goto fail;
+    if ((seq = PySequence_Fast(args[0], "commands: cmd")) == NULL) goto done;
+    if ((counters = aget(self->ctrl, &A__counter)) == NULL) goto done;
     if (PySequence_Fast_GET_SIZE(seq) != self->ncmd || !PyList_CheckExact(counters) ||
         PyList_GET_SIZE(counters) < self->ncmd)
         goto bail; /* the Python path raises its error */
@@ -2429,10 +2432,10 @@ static PyObject *exchange_commands(Exchange *self, PyObject *const *args, Py_ssi
         fr[k].len = c->codec->length;
     }
     r = lookup(self, fr, self->ncmd, t, now, lim, &p, &order, &ends);
-    if (r < 0) goto fail;
+    if (r < 0) goto done;
     if (r == 0) goto bail;
     /* the hit: from here on the nodes and the bus change */
-    if ((en = PyFloat_FromDouble(enable ? 1.0 : 0.0)) == NULL) goto fail;
+    if ((en = PyFloat_FromDouble(enable ? 1.0 : 0.0)) == NULL) goto done;
     for (Py_ssize_t k = 0; k < self->ncmd; k++) {
         XCmd *c = &self->cmd[k];
         /* v[it] = tau_cmd[k]; v[ie] = en; v[ic] = counters[k]; counters[k] = c + 1 & 15 */
@@ -2440,28 +2443,23 @@ static PyObject *exchange_commands(Exchange *self, PyObject *const *args, Py_ssi
             PyList_SetItem(c->values, c->idx[0], Py_NewRef(PySequence_Fast_GET_ITEM(seq, k))) < 0 ||
             PyList_SetItem(c->values, c->idx[1], Py_NewRef(en)) < 0 ||
             PyList_SetItem(c->values, c->idx[2], Py_NewRef(PyList_GET_ITEM(counters, k))) < 0)
-            goto fail;
+            goto done;
         PyObject *c1 = PyLong_FromLongLong((cv[k] + 1) & 15);
-        if (c1 == NULL || PyList_SetItem(counters, k, c1) < 0) goto fail; /* steals c1 */
+        if (c1 == NULL || PyList_SetItem(counters, k, c1) < 0) goto done; /* steals c1 */
     }
-    if ((out_ns = replay_counts(self, args[3], now, p, ends)) == NULL) goto fail;
+    if ((out_ns = replay_counts(self, args[3], now, p, ends)) == NULL) goto done;
     for (Py_ssize_t j = 0; j < PyTuple_GET_SIZE(order); j++) { /* route, in delivery order */
         XCmd *c = &self->cmd[PyLong_AsSsize_t(PyTuple_GET_ITEM(order, j))];
         const int d = receive(c->dcodec, &fr[c - self->cmd], c->dvalues, c->drive);
         if (d < 0 || (d && drive_store(c->drive, c->dvalues, PyList_GET_ITEM(out_ns, j)) < 0))
-            goto fail;
+            goto done;
     }
-    result = Py_True;
-    self->hits++;
+    res = 1;
     goto done;
 bail:
-    result = Py_False;
-    self->declined++;
-    goto done;
-fail:
-    result = NULL;
+    res = 0;
 done:
-    Py_XINCREF(result);
+    result = outcome(self, res);
     Py_XDECREF(seq);
     Py_XDECREF(counters);
     Py_XDECREF(en);

@@ -505,3 +505,15 @@ def test_exchange_where_it_applies(tmp_path, monkeypatch, mock_rig):
     assert exchange(base, instrumented) is None  # a node's Python method: the Python path
     m = Master(base, tmp_path / "q.mcap", mechanics=mock_rig())
     assert fast_exchange(m.links, m._board, quiet=False) is None  # a CAN log or /can topic
+
+
+@needs_c
+def test_exchange_refuses_what_it_cannot_do():
+    ex_type = can_nodes._c_nodes.Exchange
+    with pytest.raises(RuntimeError, match="not initialised"):
+        ex_type.__new__(ex_type).feedback(0, 1, [], [])
+    bus = CanBus(fidelity="fast")
+    with pytest.raises(ValueError, match="standard frame ids"):
+        ex_type(bus, None, None, 1 << 11, (0, 0, 0, 0), (), ((),))
+    with pytest.raises(TypeError, match="a command"):
+        ex_type(bus, None, None, 0x80, (0, 0, 0, 0), (), ((),))
