@@ -639,6 +639,9 @@ class CanRouter:
     babbling node's).
     """
 
+    # slots: the C exchange (can_frames.c) counts ``broadcast`` by offset
+    __slots__ = ("_broadcast", "_dispatch", "_single", "broadcast", "unrouted", "__dict__")
+
     def __init__(self, nodes: Iterable[CanNode], broadcast: Iterable[int] = ()):
         table: dict[int, list] = {}
         for node in nodes:

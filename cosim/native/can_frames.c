@@ -379,6 +379,7 @@ typedef struct {
     PyObject *msgs, *key, *fallback;
     int fd_ok;
 } Batch;
+static PyTypeObject *batch_type, *codec_type; /* set at module init */
 
 static PyObject *batch_send(Batch *self, PyObject *const *args, Py_ssize_t nargs)
 {
@@ -926,7 +927,12 @@ static int bus_to(PyObject *bus, PyObject *t_obj)
 {
     PyObject *b = aget(bus, &A__batch);
     if (b == NULL) return -1;
-    const int r = b != Py_None ? PyObject_SetAttr(b, A_now.name, t_obj) : 0;
+    int r = 0;
+    if (Py_TYPE(b) == batch_type) { /* its member, without the descriptor */
+        const long long t = as_ll(t_obj);
+        if (t == -1 && PyErr_Occurred()) r = -1;
+        else ((Batch *)b)->now = t;
+    } else if (b != Py_None) r = PyObject_SetAttr(b, A_now.name, t_obj);
     Py_DECREF(b);
     return r < 0 ? -1 : aset(bus, &A__now_ns, t_obj);
 }
@@ -1428,6 +1434,28 @@ static int decode_into(PyObject *codec, PyObject *msg, PyObject *values)
     return -1;
 }
 
+/* seq[i] (a new reference) and seq[i] = v: a list's item directly for an int index in
+ * range, else the generic subscript (the same results and errors) */
+static PyObject *item_at(PyObject *seq, PyObject *i)
+{
+    if (PyList_CheckExact(seq) && PyLong_CheckExact(i)) {
+        const Py_ssize_t k = PyLong_AsSsize_t(i);
+        if (k >= 0 && k < PyList_GET_SIZE(seq)) return Py_NewRef(PyList_GET_ITEM(seq, k));
+        PyErr_Clear();
+    }
+    return PyObject_GetItem(seq, i);
+}
+
+static int set_at(PyObject *seq, PyObject *i, PyObject *v)
+{
+    if (PyList_CheckExact(seq) && PyLong_CheckExact(i)) {
+        const Py_ssize_t k = PyLong_AsSsize_t(i);
+        if (k >= 0 && k < PyList_GET_SIZE(seq)) return PyList_SetItem(seq, k, Py_NewRef(v));
+        PyErr_Clear();
+    }
+    return PyObject_SetItem(seq, i, v);
+}
+
 /* the rest of DriveNode.on_frame once the command is decoded into v (its _cmd_values):
  * the setpoint, enable, rolling counter, time t_obj and counts; 0, or -1 on an error */
 static int drive_store(PyObject *node, PyObject *v, PyObject *t_obj)
@@ -1439,15 +1467,15 @@ static int drive_store(PyObject *node, PyObject *v, PyObject *t_obj)
         PyErr_SetString(PyExc_TypeError, "drive_command_in: _cmd_idx");
         goto done;
     }
-    if ((x = PyObject_GetItem(v, PyTuple_GET_ITEM(idx, 0))) == NULL) goto done;
+    if ((x = item_at(v, PyTuple_GET_ITEM(idx, 0))) == NULL) goto done;
     if (aset(node, &A_tau_setpoint_received, x) < 0) goto done;
     Py_CLEAR(x);
-    if ((x = PyObject_GetItem(v, PyTuple_GET_ITEM(idx, 1))) == NULL) goto done;
+    if ((x = item_at(v, PyTuple_GET_ITEM(idx, 1))) == NULL) goto done;
     const double e = PyFloat_AsDouble(x); /* v[ie] != 0.0 (a decoded float) */
     if (e == -1.0 && PyErr_Occurred()) goto done;
     if (aset(node, &A_enabled, e != 0.0 ? Py_True : Py_False) < 0) goto done;
     Py_CLEAR(x);
-    if ((x = PyObject_GetItem(v, PyTuple_GET_ITEM(idx, 2))) == NULL) goto done;
+    if ((x = item_at(v, PyTuple_GET_ITEM(idx, 2))) == NULL) goto done;
     if ((cnt = PyNumber_Long(x)) == NULL) goto done;
     const long long counter = as_ll(cnt);
     const long long last = aget_ll(node, &A_last_counter, &ok);
@@ -1507,7 +1535,7 @@ static int set_in_list_attr(PyObject *node, Attr *a, PyObject *i, PyObject *v)
     PyObject *l = aget(node, a);
     int r;
     if (l == NULL) return -1;
-    r = PyObject_SetItem(l, i, v);
+    r = set_at(l, i, v);
     Py_DECREF(l);
     return r;
 }
@@ -1521,23 +1549,23 @@ static int ctrl_store(PyObject *node, PyObject *i, PyObject *v, PyObject *ix, Py
     int r = -1;
     Attr *names[4] = {&A_q, &A_qd, &A_tau_meas, &A_winding_temp_degC};
     for (int k = 0; k < 4; k++) {
-        if ((x = PyObject_GetItem(v, PyTuple_GET_ITEM(ix, k))) == NULL) goto done;
+        if ((x = item_at(v, PyTuple_GET_ITEM(ix, k))) == NULL) goto done;
         if (set_in_list_attr(node, names[k], i, x) < 0) goto done;
         Py_CLEAR(x);
     }
-    PyObject *sv = PyObject_GetItem(v, PyTuple_GET_ITEM(ix, 4));
+    PyObject *sv = item_at(v, PyTuple_GET_ITEM(ix, 4));
     if (sv == NULL) goto done;
     x = PyNumber_Long(sv); /* int(v[istat]) */
     Py_DECREF(sv);
     if (x == NULL || set_in_list_attr(node, &A_status, i, x) < 0) goto done;
     Py_CLEAR(x);
     if ((fr = aget(node, &A_frames_received)) == NULL) goto done;
-    if ((x = PyObject_GetItem(fr, i)) == NULL) goto done;
+    if ((x = item_at(fr, i)) == NULL) goto done;
     PyObject *one = PyLong_FromLong(1);
     if (one == NULL) goto done;
     inc = PyNumber_Add(x, one);
     Py_DECREF(one);
-    if (inc == NULL || PyObject_SetItem(fr, i, inc) < 0) goto done;
+    if (inc == NULL || set_at(fr, i, inc) < 0) goto done;
     if (set_in_list_attr(node, &A_last_feedback_ns, i, t_obj) < 0) goto done;
     r = 0;
 done:
@@ -1976,7 +2004,6 @@ typedef struct {
     long long hits, declined; /* calls done in C / left to the Python path */
 } Exchange;
 
-static PyTypeObject *codec_type, *batch_type;
 ATTR(broadcast);
 
 static int exchange_traverse(Exchange *self, visitproc visit, void *arg)
