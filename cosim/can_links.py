@@ -364,7 +364,7 @@ def fast_exchange(links: list[BusLink], board, quiet: bool):
     classic fast-mode bus (``quiet``: no CAN log or /can topic; no fault injector, no custom
     timing, no listeners -- checked at every call), the plain nodes with their C per-frame
     methods, routed one receiver per id.  ``EXOCOSIM_PYTHON_CAN_EXCHANGE=1`` keeps the
-    Python path (the reference; the results are bit-identical, tests/cosim/test_can_exchange.py).
+    Python path (the reference; the results are bit-identical, tests/cosim/test_can_modes.py).
     """
     cf = can_nodes._c_nodes
     if cf is None or not quiet or os.environ.get("EXOCOSIM_PYTHON_CAN_EXCHANGE"):
@@ -421,6 +421,7 @@ def fast_exchange(links: list[BusLink], board, quiet: bool):
         e[0] is None or e[5] is None for e in cmds
     ):
         return None
-    return cf.Exchange(
-        bus, router, ctrl, ctrl.sync_id, link._index, tuple(feeds), tuple(cmds)
-    )  # fmt: skip
+    try:
+        return cf.Exchange(bus, router, ctrl, ctrl.sync_id, link._index, tuple(feeds), tuple(cmds))
+    except (TypeError, ValueError):  # a layout it does not take (e.g. an extended SYNC id)
+        return None

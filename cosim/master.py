@@ -1070,13 +1070,8 @@ class Master:
         h, n = self.h, self.n
         t = k * h
         t_ns = k * self.h_ns
-        mech_y, elec, ctrl, board, ex = (
-            self.mech.y,
-            self.elec,
-            self.ctrl,
-            self._board,
-            self._exchange,
-        )
+        mech_y, elec, ctrl, board = self.mech.y, self.elec, self.ctrl, self._board
+        ex = self._exchange
         t_sample = t_ns + self.sample_ns
         # 1.-2. sensor values at t -> SYNC and feedback (DBC frames / CiA 402 samples and
         # TPDOs in reply to the SYNC) onto each bus; 3. deliver up to the controller's sample
