@@ -455,7 +455,7 @@ def arbitration_key(arbitration_id: int, is_extended: bool) -> int:
 # --------------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)  # not frozen: 3x cheaper to make, once per recorded sample and bus
 class BusWindowStats:
     """Bus statistics over one window [start_ns, end_ns) (see `CanBus.take_stats`)."""
 
