@@ -377,10 +377,8 @@ def fast_exchange(links: list[BusLink], board, quiet: bool):
     if (
         link.faults is not None
         or link.send is not bus.send  # CAN FD, or an injector
-        or bus.fidelity != "fast"
-        or bus._replay is None
-        or bus._custom_timing
-        or bus.advance != bus._advance_fast
+        or bus._replay is None  # the fast mode with the default timing (CanBus.__init__)
+        or bus.advance != bus._advance_fast  # and no corrupt hook
         or type(ctrl) is not ControllerNode
         or any(type(d) is not DriveNode for d in nodes[1:])
         or type(router) is not CanRouter

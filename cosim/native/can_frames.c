@@ -1074,6 +1074,30 @@ static int pattern_fits(PyObject *order, PyObject *ends, Py_ssize_t nb)
     return 1;
 }
 
+/* a pattern p for a batch of n frames on the bus at time now, advanced to lim: 1 usable
+ * (*last, and the order and ends tuples as new references), 0 not (it runs past lim or does
+ * not fit the batch), -1 on an error */
+static int pattern_usable(PyObject *p, long long now, long long lim, Py_ssize_t n,
+                          long long *last, PyObject **order, PyObject **ends)
+{
+    int ok = 1;
+    *order = *ends = NULL;
+    *last = aget_ll(p, &A_last, &ok);
+    if (!ok) return -1;
+    if (now + *last > lim) return 0; /* runs past the advance: the Python path */
+    if ((*order = aget(p, &A_order)) == NULL) return -1;
+    if ((*ends = aget(p, &A_ends)) == NULL) {
+        Py_CLEAR(*order);
+        return -1;
+    }
+    const int fits = pattern_fits(*order, *ends, n);
+    if (fits <= 0) {
+        Py_CLEAR(*order);
+        Py_CLEAR(*ends);
+    }
+    return fits;
+}
+
 /* replay(bus, t_ns) -> list | None: the cache-hit path of cosim/can_bus.py
  * CanBus._advance_fast, the same statements in the same order: the batch sent since the last
  * advance on the idle bus matches a cached pattern whose frames all end by t_ns -> set the bus
@@ -1118,16 +1142,10 @@ static PyObject *replay(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
         goto done;
     }
     Py_INCREF(p);
-    const long long last = aget_ll(p, &A_last, &ok);
-    if (!ok) goto done;
-    if (now + last > t) {
-        result = Py_None;
-        goto done;
-    }
-    if ((order = aget(p, &A_order)) == NULL || (ends = aget(p, &A_ends)) == NULL) goto done;
-    const int fits = pattern_fits(order, ends, PyList_GET_SIZE(msgs));
+    long long last;
+    const int fits = pattern_usable(p, now, t, PyList_GET_SIZE(msgs), &last, &order, &ends);
     if (fits <= 0) {
-        if (fits == 0) result = Py_None; /* not a pattern of this batch */
+        if (fits == 0) result = Py_None; /* runs past t, or not a pattern of this batch */
         goto done;
     }
     /* the hit: from here on the bus changes (the Python statements after the checks) */
@@ -2257,10 +2275,10 @@ static int bus_ready(Exchange *self, long long t, long long lim, long long *now)
  * the order and ends tuples (new references) -- 1, or 0 when there is none (nothing
  * changed), -1 on an error. */
 static int lookup(Exchange *self, const XFrame *fr, Py_ssize_t n, long long t, long long now,
-                  long long lim, PyObject **p, PyObject **order, PyObject **ends)
+                  long long lim, PyObject **p, long long *last, PyObject **order,
+                  PyObject **ends)
 {
     long long key[3 * XF];
-    int ok = 1;
     for (Py_ssize_t k = 0; k < n; k++) { /* CanBus._send_fast's pattern entry */
         key[3 * k] = t - now;
         key[3 * k + 1] = (long long)fr[k].id << 21;
@@ -2268,32 +2286,17 @@ static int lookup(Exchange *self, const XFrame *fr, Py_ssize_t n, long long t, l
     }
     *p = find_pattern(self, key, 3 * n);
     if (*p == NULL) return PyErr_Occurred() ? -1 : 0;
-    const long long last = aget_ll(*p, &A_last, &ok);
-    if (!ok) return -1;
-    if (now + last > lim) return 0; /* runs past the advance: the Python path */
-    if ((*order = aget(*p, &A_order)) == NULL) return -1;
-    if ((*ends = aget(*p, &A_ends)) == NULL) {
-        Py_CLEAR(*order);
-        return -1;
-    }
-    const int fits = pattern_fits(*order, *ends, n);
-    if (fits <= 0) {
-        Py_CLEAR(*order);
-        Py_CLEAR(*ends);
-    }
-    return fits;
+    return pattern_usable(*p, now, lim, n, last, order, ends);
 }
 
 /* the replay's bus side (apply without the Messages): the bus advanced to lim_obj, the
  * pattern counted, delivered_ns; returns the delivery times (a new list) or NULL */
 static PyObject *replay_counts(Exchange *self, PyObject *lim_obj, long long now, PyObject *p,
-                               PyObject *ends)
+                               long long last, PyObject *ends)
 {
-    int ok = 1;
     const Py_ssize_t n = PyTuple_GET_SIZE(ends);
-    const long long last = aget_ll(p, &A_last, &ok);
     PyObject *out_ns;
-    if (!ok || bus_to(self->bus, lim_obj) < 0 || (out_ns = PyList_New(n)) == NULL) return NULL;
+    if (bus_to(self->bus, lim_obj) < 0 || (out_ns = PyList_New(n)) == NULL) return NULL;
     for (Py_ssize_t j = 0; j < n; j++) {
         PyObject *e = PyLong_FromLongLong(now + as_ll(PyTuple_GET_ITEM(ends, j)));
         if (e == NULL) {
@@ -2347,7 +2350,7 @@ static PyObject *exchange_feedback(Exchange *self, PyObject *const *args, Py_ssi
     PyObject *vals[XF - 1][5] = {{NULL}}, *p, *order = NULL, *ends = NULL, *out_ns = NULL;
     PyObject *result;
     int res = -1; /* 1 done, 0 declined, -1 an error */
-    long long now;
+    long long now, last;
     const long long t = as_ll(args[0]), lim = as_ll(args[1]);
     if (PyErr_Occurred()) return NULL;
     int r = bus_ready(self, t, lim, &now);
@@ -2381,7 +2384,7 @@ static PyObject *exchange_feedback(Exchange *self, PyObject *const *args, Py_ssi
         fr[j + 1].id = f->id;
         fr[j + 1].len = f->codec->length;
     }
-    r = lookup(self, fr, 1 + self->nfb, t, now, lim, &p, &order, &ends);
+    r = lookup(self, fr, 1 + self->nfb, t, now, lim, &p, &last, &order, &ends);
     if (r < 0) goto done;
     if (r == 0) goto bail;
     /* the hit: from here on the nodes and the bus change */
@@ -2391,7 +2394,7 @@ static PyObject *exchange_feedback(Exchange *self, PyObject *const *args, Py_ssi
         for (int k = 0; k < 5; k++) /* v[idx] = q, qd, tau, winding temperature, status */
             if (PyList_SetItem(f->values, f->idx[k], Py_NewRef(vals[j][k])) < 0) goto done;
     }
-    if ((out_ns = replay_counts(self, args[1], now, p, ends)) == NULL) goto done;
+    if ((out_ns = replay_counts(self, args[1], now, p, last, ends)) == NULL) goto done;
     long nb = 0;
     for (Py_ssize_t j = 0; j < PyTuple_GET_SIZE(order); j++) { /* route, in delivery order */
         const Py_ssize_t k = PyLong_AsSsize_t(PyTuple_GET_ITEM(order, j));
@@ -2426,7 +2429,7 @@ static PyObject *exchange_commands(Exchange *self, PyObject *const *args, Py_ssi
     PyObject *seq = NULL, *counters = NULL, *en = NULL, *p, *order = NULL, *ends = NULL;
     PyObject *out_ns = NULL, *result;
     int res = -1; /* 1 done, 0 declined, -1 an error */
-    long long now, cv[XF];
+    long long now, last, cv[XF];
     const int enable = PyObject_IsTrue(args[1]);
     const long long t = as_ll(args[2]), lim = as_ll(args[3]);
     if (enable < 0 || PyErr_Occurred()) return NULL;
@@ -2458,7 +2461,7 @@ static PyObject *exchange_commands(Exchange *self, PyObject *const *args, Py_ssi
         fr[k].id = c->id;
         fr[k].len = c->codec->length;
     }
-    r = lookup(self, fr, self->ncmd, t, now, lim, &p, &order, &ends);
+    r = lookup(self, fr, self->ncmd, t, now, lim, &p, &last, &order, &ends);
     if (r < 0) goto done;
     if (r == 0) goto bail;
     /* the hit: from here on the nodes and the bus change */
@@ -2474,7 +2477,7 @@ static PyObject *exchange_commands(Exchange *self, PyObject *const *args, Py_ssi
         PyObject *c1 = PyLong_FromLongLong((cv[k] + 1) & 15);
         if (c1 == NULL || PyList_SetItem(counters, k, c1) < 0) goto done; /* steals c1 */
     }
-    if ((out_ns = replay_counts(self, args[3], now, p, ends)) == NULL) goto done;
+    if ((out_ns = replay_counts(self, args[3], now, p, last, ends)) == NULL) goto done;
     for (Py_ssize_t j = 0; j < PyTuple_GET_SIZE(order); j++) { /* route, in delivery order */
         XCmd *c = &self->cmd[PyLong_AsSsize_t(PyTuple_GET_ITEM(order, j))];
         const int d = receive(c->dcodec, &fr[c - self->cmd], c->dvalues, c->drive);
