@@ -65,8 +65,9 @@ from __future__ import annotations
 import math
 from bisect import bisect_right
 
+from electrical.gear_no_load import NoLoadTorque
 from electrical.harmonic_drive_params import RPM as RPM
-from electrical.harmonic_drive_params import HarmonicDriveParams, no_load_torque, viscosity_factor
+from electrical.harmonic_drive_params import HarmonicDriveParams
 from electrical.thermal import FirstOrderThermal
 
 ETA_FLOOR = 0.05  # lowest backdriving mesh efficiency
@@ -84,6 +85,7 @@ class HarmonicDrive:
         self._b = p.output_viscous_Nms
         self._wreg = p.friction_velocity_width_rad_s
         self._n_ref = p.no_load_speed_ref_rpm * RPM  # [rad/s at the input]
+        self._no_load: NoLoadTorque = p.no_load_law()
         self.thermal = FirstOrderThermal(
             p.thermal_capacitance_J_per_K, p.thermal_conductance_W_per_K, t_amb_degC
         )
@@ -125,8 +127,8 @@ class HarmonicDrive:
         t = self.thermal.t_degC
         if t != self._t_nu:  # the temperature moves slowly: one exp per change
             self._t_nu = t
-            self._nu_e = viscosity_factor(self.p, t)
-        return no_load_torque(self.p, omega_in_abs / self._n_ref, self._nu_e)
+            self._nu_e = self._no_load.viscosity_factor(t)
+        return self._no_load.torque(omega_in_abs / self._n_ref, self._nu_e)
 
     def input_friction(self, w: float) -> float:
         """F_in(w): the no-load torque in joint-side units, signed like w (module docstring)."""

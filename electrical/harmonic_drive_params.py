@@ -12,6 +12,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import ClassVar
 
+from electrical.gear_no_load import NoLoadTorque
 from electrical.parameters import ParamSource, check
 from exocore.units import RPM as RPM
 
@@ -128,9 +129,20 @@ class HarmonicDriveParams:
 
     def no_load_torque_Nm(self, input_rpm: float, t_degC: float) -> float:
         """Input torque to run the gear without load at |input_rpm| and lubricant
-        temperature t_degC [N*m] (class docstring; :func:`no_load_torque`)."""
-        return no_load_torque(self, abs(input_rpm) / self.no_load_speed_ref_rpm,
-                              viscosity_factor(self, t_degC))  # fmt: skip
+        temperature t_degC [N*m] (class docstring; electrical/gear_no_load.py)."""
+        law = self.no_load_law()
+        return law.torque(abs(input_rpm) / self.no_load_speed_ref_rpm, law.viscosity_factor(t_degC))
+
+    def no_load_law(self) -> NoLoadTorque:
+        """The no-load torque law with this part's values (electrical/gear_no_load.py)."""
+        return NoLoadTorque(
+            self.no_load_torque_ref_Nm,
+            self.no_load_speed_exponent,
+            self.no_load_viscosity_coeff_per_K,
+            self.no_load_temperature_ref_degC,
+            self.no_load_ratio_compensation_Nm,
+            self.starting_torque_input_Nm,
+        )
 
     def output_friction_at(self, omega_out_abs: float) -> float:
         """Output-side friction magnitude at |omega_out| [N*m] (outside the tanh zone)."""
@@ -162,22 +174,3 @@ class HarmonicDriveParams:
             f"derived mesh efficiency > 1 at (rpm, eta) {bad}; lower them",
         )
         return w_in, tuple(eta)
-
-
-def viscosity_factor(p: HarmonicDriveParams, t_degC: float) -> float:
-    """(nu(T) / nu(T_ref))^e = exp(-beta e (T - T_ref)): the no-load torque's temperature
-    factor (the lubricant's viscosity falls exponentially with temperature)."""
-    return math.exp(
-        -p.no_load_viscosity_coeff_per_K
-        * p.no_load_speed_exponent
-        * (t_degC - p.no_load_temperature_ref_degC)
-    )
-
-
-def no_load_torque(p: HarmonicDriveParams, x: float, nu_e: float) -> float:
-    """T_NL = max(T_start, T_ref x^e nu_e + comp) [N*m at the input] at the speed ratio
-    x = n / n_ref >= 0 and the temperature factor nu_e (:func:`viscosity_factor`): below the
-    speed where the catalogue curve falls under the starting torque, the breakaway holds."""
-    t = p.no_load_torque_ref_Nm * x**p.no_load_speed_exponent * nu_e if x > 0.0 else 0.0
-    t += p.no_load_ratio_compensation_Nm
-    return t if t > p.starting_torque_input_Nm else p.starting_torque_input_Nm

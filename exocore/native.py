@@ -54,6 +54,7 @@ _FP_FLAGS = "-ffp-contract=off"  # no fused multiply-add: the doubles of the Pyt
 COMPILED: tuple[str, ...] = (
     "electrical.thermal",
     "electrical.gear_compliance",
+    "electrical.gear_no_load",
     "electrical.motor",
     "electrical.drive",
     "electrical.harmonic_drive",
