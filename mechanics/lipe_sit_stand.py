@@ -10,11 +10,13 @@ revolute joints, as mechanics/cuhk_exo.py):
 - per leg: thigh and shank = Winter segments + the LIPE links (segments.with_link).  The feet
   stand still on the floor (sit-to-stand does not step): each ankle is a revolute joint to the
   ground, the foot a part of the ground.  Whether that holds is an output the scenario checks:
-  the floor's normal force at each foot (``foot_fn`` >= 0, no lift-off), its tangential force
-  (``foot_ft``, against the friction cone) and the centre of pressure the ankle torque needs
-  (``foot_cop_x``, from the ankle, within the sole from heel to toe tip); each foot reports
-  half of both pins' force (the legs are parallel links between the same points: their split
-  is indeterminate with both knees on their stops);
+  the floor's force on the still foot (the pin's force plus the foot's own weight: Winter's
+  foot and LIPE's footboard stand on the floor), normal (``foot_fn`` >= 0, no lift-off) and
+  tangential (``foot_ft``, against the friction cone), and the centre of pressure of that
+  force (``foot_cop_x``, from the ankle, within the sole from heel to toe tip: the foot's
+  moment balance with the ankle torque, its weight and the tangential force at the sole);
+  each foot reports half of both pins' force (the legs are parallel links between the same
+  points: their split is indeterminate with both knees on their stops);
 - each hip carries its actuator's reflected rotor + wave generator as a constant mass matrix on
   (omega_thigh - omega_trunk) (exact in 2D; mechanics/mhlrr_leg.py), from cosim/devices.py
   ``_reflected_rotors`` (the same electrical parts as the treadmill rig).
@@ -346,9 +348,9 @@ _INPUTS = (Port("tau_hip", 2, "N*m"),)
 _OUTPUTS = (
     Port("q", 6, "rad"),
     Port("qd", 6, "rad/s"),
-    Port("foot_fn", 2, "N"),  # floor normal force per foot (up +)
+    Port("foot_fn", 2, "N"),  # floor normal force under each sole (up +; foot weight in)
     Port("foot_ft", 2, "N"),  # floor tangential force per foot (forward +)
-    Port("foot_cop_x", 2, "m"),  # centre of pressure the ankle needs, from the ankle (fwd +)
+    Port("foot_cop_x", 2, "m"),  # its centre of pressure, from the ankle (fwd +)
     Port("seat_fn", 1, "N"),  # seat normal force, both thighs
     Port("crutch_fn", 2, "N"),  # vertical force of each crutch on the shoulders (up +)
     Port("crutch_ft", 2, "N"),  # horizontal force of each crutch on the shoulders (fwd +)
@@ -392,6 +394,14 @@ class LipeSitStand:
         self.plan = plan
         self._rotor = float(reflected_inertia_kgm2)
         self._wb = winter_body(params.wearer_mass_kg, params.wearer_height_m)
+        # the foot on the floor, per leg: the wearer's (Winter) + LIPE's footboard, whose COM
+        # is taken at Winter's foot COM (estimate: the board spans the sole, heel -0.25 to
+        # toe +0.75 foot lengths from the heel, so its middle is 0.25 foot lengths ahead of
+        # the ankle: Winter's foot COM, half-way from the ankle to metatarsal head II)
+        self._foot = (
+            self._wb.foot.mass_kg + params.exo.foot_kg,
+            self._wb.foot_geometry.com_x_m,
+        )
         gs = params.gas_spring
         self.spring = KneeGasSpring(gs.spring(), gs.geometry())
         self.limiter_closed = gs.limiter_closed >= 0.5
@@ -727,15 +737,22 @@ class LipeSitStand:
             y[27 + side] = tq
         # The two legs are parallel links between the same two points (the sagittal model puts
         # both ankles and both hips at one point each): with both knees on their stops the
-        # split of the floor force between them is statically indeterminate (the solver's
+        # split of the pins' force between them is statically indeterminate (the solver's
         # multipliers may be +-MN while their sum is the weight), so each foot reports half
-        # of the sum -- the model is symmetric.  The COP each ankle needs: x_cop fn = the
-        # counter-clockwise torque of the ankle spring / damper / stops on the shank.
-        fx, fy = 0.5 * floor[0], 0.5 * floor[1]
+        # of the sum -- the model is symmetric.  What the sole feels is the floor's force on
+        # the foot, which stands still: the pin's force plus the foot's own weight (wearer's
+        # foot + LIPE's footboard, at Winter's foot COM: ``_foot``).  The COP from the foot's
+        # moment balance about the ankle (h the ankle height, x_f its COM):
+        # x_cop fn = tau_ankle + m_f g x_f - h ft, with tau_ankle the counter-clockwise
+        # torque of the ankle spring / damper / stops on the shank (the foot receives -tau).
+        m_f, x_f = self._foot
+        h_a = self._lengths()[3]
+        fx, fy = 0.5 * floor[0], 0.5 * floor[1] + m_f * G_MPS2
         for side in range(2):
             y[12 + side] = fy
             y[14 + side] = fx
-            y[16 + side] = (ankle_tau[side] / fy) if fy > 1.0 else 0.0
+            x_cop = (ankle_tau[side] + m_f * G_MPS2 * x_f - h_a * fx) / fy if fy > 1.0 else 0.0
+            y[16 + side] = x_cop
         y[18] = seat
         # the shoulders (for the crutch law of the next step) and the crutch forces applied
         lh, c_tr = self._lengths()[2], self._c_tr

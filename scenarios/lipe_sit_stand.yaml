@@ -42,13 +42,13 @@ checks:
   - {name: knee_not_hyperextended, signal: joints.q_knee_l, reduce: min, min: -0.0175}
   - {name: knee_straight_standing, signal: contact.standing_knee, reduce: max_abs, max: 0.0873}
   - {name: seated_again_knee, signal: joints.q_knee_l, reduce: min, min: 1.5708, after_s: 13.0}
-  # the model's own assumptions (the feet are pinned to the floor): they stay loaded
-  # (normal force > 0), and the crutches only push
+  # the model's own assumptions (the feet are pinned to the floor): they stay loaded (the
+  # floor's normal force under the sole, the foot's own weight included, > 0), and the
+  # crutches only push
   - {name: feet_stay_loaded, signal: contact.foot_fn, reduce: min, min: 0.0}
   - {name: crutches_only_push, signal: contact.crutch_fn, reduce: min, min: 0.0}
   # ... and do not slide: |tangential| / normal within a sole's friction (mu 0.8, LIPE_YAML
-  # contact).  WARN: seated after the stand-to-sit (11.7-12.6 s) the held gas spring pushes
-  # the shanks forward and a foot carrying only ~30 N needs up to 0.98 (docs/lipe_sit_stand.md)
-  - {name: feet_do_not_slide, signal: contact.foot_friction_use, reduce: max, max: 0.8,
-     severity: warn}
+  # contact); measured 0.63 at the seat landing of the stand-to-sit (11.7 s), where the held
+  # gas spring pushes the shanks forward (docs/lipe_sit_stand.md)
+  - {name: feet_do_not_slide, signal: contact.foot_friction_use, reduce: max, max: 0.8}
   - {name: gas_spring_within_stroke, signal: contact.gas_compression, reduce: max, max: 0.110}

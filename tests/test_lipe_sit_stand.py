@@ -1,7 +1,7 @@
 """LIPE posture transfer end to end (issue 20): scenarios/lipe_sit_stand.yaml, the whole run
 (14 s simulated, ~12 s wall): sit-to-stand and stand-to-sit with the posture_transfer FMU, the
-hip drives' electrical chain, CAN; every check passes (the feet's friction use is a WARN,
-docs/lipe_sit_stand.md) and the figures of docs/lipe_sit_stand.md hold
+hip drives' electrical chain, CAN; every check passes, none as a WARN, and the figures of
+docs/lipe_sit_stand.md hold
 (bench/lipe_sit_stand.py computes them)."""
 
 from __future__ import annotations
@@ -38,10 +38,9 @@ def run(tmp_path_factory):
 def test_every_check_passes(run):
     result, _ = run
     assert result.status == "completed", result.error
-    failed = [v.message for v in result.verdicts if not v.ok]
-    assert not failed, failed
-    # the one WARN: the seated feet's friction use (docs/lipe_sit_stand.md, Limits)
-    assert [v.name for v in result.verdicts if not v.passed] == ["feet_do_not_slide"]
+    missed = [v.message for v in result.verdicts if not v.passed]
+    assert not missed, missed
+    assert all(v.severity == "fail" for v in result.verdicts)  # no check is a WARN
     names = {v.name for v in result.verdicts}
     assert {
         "gear_within_rated",
@@ -49,6 +48,8 @@ def test_every_check_passes(run):
         "knee_straight_standing",
         "seated_again_knee",
         "gas_spring_within_stroke",
+        "feet_stay_loaded",
+        "feet_do_not_slide",
     } <= names
 
 
@@ -65,6 +66,11 @@ def test_the_figures_of_the_record(run):
     lo, hi = f["knee_deg"]
     assert lo < 5.0 and 95.0 < hi < 110.0  # measured 1.1 .. 101.3 deg
     assert f["foot_fn_min_N"] > 0.0 and 0.5 < f["crutches_peak_share"] < 1.0
+    # the floor under each sole: measured 43.9 N least (the foot's 15.8 N weight in), ft / fn
+    # 0.59 at the 100 Hz record (0.63 at full rate, the check), against mu 0.8
+    assert f["foot_fn_min_N"] > 25.0 and f["foot_friction_ratio_max"] < 0.8
+    lo, hi = f["foot_cop_mm"]
+    assert lo > -67.0 and hi < 200.0  # inside the sole (Winter: heel -67, toe tip +200 mm)
 
 
 def test_the_hips_intervene_early_and_exit_late(run):

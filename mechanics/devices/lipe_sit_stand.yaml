@@ -10,7 +10,7 @@ exoskeleton:
   hip_actuator_kg: {value: 1.81, unit: kg, source: "REFERENCE LIPE: actuator mass 1.81 kg (each, at the hip axis, carried by the pelvis frame)"}
   thigh_kg: {value: 1.2, unit: kg, source: "LIPE_YAML exoskeleton.thigh_kg (estimate)"}
   shank_kg: {value: 1.1, unit: kg, source: "LIPE_YAML exoskeleton.shank_kg (estimate: four-bar knee, gas spring, wire linkage, cuff)"}
-  foot_kg: {value: 0.6, unit: kg, source: "LIPE_YAML exoskeleton.foot_kg (estimate); on the floor here: counted in the total mass only"}
+  foot_kg: {value: 0.6, unit: kg, source: "LIPE_YAML exoskeleton.foot_kg (estimate); it stands on the floor with the wearer's foot: both weigh on the sole (foot_fn) at Winter's foot COM (mechanics/lipe_sit_stand.py)"}
   thigh_com_fraction: {value: 0.40, source: "LIPE_YAML (estimate)"}
   shank_com_fraction: {value: 0.35, source: "LIPE_YAML (estimate)"}
   pelvis_com_height_m: {value: 0.15, unit: m, source: "LIPE_YAML (estimate)"}

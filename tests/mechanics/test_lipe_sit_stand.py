@@ -46,9 +46,7 @@ def test_masses_and_standing_landmarks(params):
 
 def test_seated_equilibrium_floor_seat_and_crutches_carry_the_weight(seated, params):
     y = seated.y
-    wb = w.winter_body(70.0, 1.75)
-    feet = 2.0 * (wb.foot.mass_kg + params.exo.foot_kg)  # part of the floor
-    weight = (params.total_mass_kg - feet) * G_MPS2
+    weight = params.total_mass_kg * G_MPS2  # the feet (part of the floor) weigh on the soles
     support = y[12] + y[13] + y[18] + y[19] + y[20]  # feet, seat, both crutches
     assert support == pytest.approx(weight, rel=0.02)
     assert y[18] > 0.4 * weight  # the seat carries most of it
@@ -65,9 +63,17 @@ def test_gas_spring_outputs_are_the_springs_law(seated):
         tau, f, s = seated.spring.evaluate(y[2 + side], y[8 + side], True)
         assert (y[23 + side], y[25 + side], y[27 + side]) == pytest.approx((f, s, tau))
     assert y[27] < -5.0  # seated at ~100 deg: ~8 N m of extension assist
-    # the COP the ankle needs: its spring torque over the floor force
-    jt = seated.params.joints
-    assert y[16] == pytest.approx(jt.ankle_stiffness_Nm_per_rad * y[4] / y[12], rel=0.05)
+    # the COP: the foot's moment balance about the ankle, x_cop fn = ankle spring torque
+    # + the foot's weight at its COM - ankle height x tangential force (at rest: no damping)
+    jt, wb = seated.params.joints, w.winter_body(70.0, 1.75)
+    m_f = wb.foot.mass_kg + seated.params.exo.foot_kg
+    moment = (
+        jt.ankle_stiffness_Nm_per_rad * y[4]
+        + m_f * G_MPS2 * wb.foot_geometry.com_x_m
+        + wb.foot_geometry.sole_y_m * y[14]
+    )
+    assert y[16] == pytest.approx(moment / y[12], rel=0.05)
+    assert wb.foot_geometry.heel_x_m < y[16] < wb.foot_geometry.toe_tip_x_m
 
 
 def test_the_plan_moves_the_knee_in_stage_2_only(params):
