@@ -100,14 +100,21 @@ def _lipe(scenario, device: Device, step_s: float):
     rotor = _reflected_rotors(scenario, device)[0]  # one actuator for both hips
     rig = LipeTreadmillRig(mp, step_size_s=step_s, reflected_inertia_kgm2=rotor)
     if scenario.gait.start == "step":  # the legs where the controller's gait starts
-        rig.start_legs_rad = _gait_start(scenario, rig.leg_length_m, rig.hip_offset_rad)
+        legs, free = _gait_start(scenario, rig.leg_length_m, rig.hip_offset_rad)
+        rig.start_legs_rad, rig.start_free_knees = legs, free
     return rig
 
 
-def _gait_start(scenario, leg_length_m: float, hip_offset_rad: float) -> tuple[float, float]:
+def _gait_start(
+    scenario, leg_length_m: float, hip_offset_rad: float
+) -> tuple[tuple[float, float], tuple[bool, bool]]:
     """Both legs' angles from the vertical [rad] at the start of the controller's gait
     (controller/gait_reference.py, start_step): the scenario's gait and the rig's geometry,
-    overridden by controller.parameters as cosim/builder.py passes them."""
+    overridden by controller.parameters as cosim/builder.py passes them; and which legs
+    start in their swing with the knee's lock released (the right leg, at phase 0.5, when
+    the stance is shorter than half the stride: it left the stance line (0.5 - beta) of a
+    stride before the left heel strike the gait starts with, and its lock released in its
+    terminal stance; docs/decisions.md, "The rig's gait")."""
     from controller.gait_reference import GaitParams, hip_reference
 
     g = scenario.gait
@@ -123,7 +130,8 @@ def _gait_start(scenario, leg_length_m: float, hip_offset_rad: float) -> tuple[f
     values |= {k: float(v) for k, v in scenario.controller.parameters.items() if k in names}
     gait = GaitParams(**values, start_step=1.0)
     ql, qr, _, _ = hip_reference(0.0, gait)
-    return ql - gait.hip_offset_rad, qr - gait.hip_offset_rad
+    legs = (ql - gait.hip_offset_rad, qr - gait.hip_offset_rad)
+    return legs, (False, gait.stance_fraction < 0.5)
 
 
 def _lipe_sit_stand(scenario, device: Device, step_s: float):

@@ -78,7 +78,9 @@ load parameters.  ``initialize`` settles the standing posture for 0.5 s (torques
 and restarts from rest there; with ``start_legs_rad`` (the scenario's ``gait.start: step``,
 cosim/devices.py) it settles the step the controller's gait starts with instead: each leg
 straight at its angle, knees locked, the front foot flat, the rear foot on its ball at the
-ankle's dorsal stop (``_step_pose``; docs/decisions.md, "The rig's gait").
+ankle's dorsal stop (``_step_pose``; docs/decisions.md, "The rig's gait"); a leg flagged in
+``start_free_knees`` (one the gait starts in its swing) has its lock released after the
+settling, as its terminal stance would have released it.
 
 Speed (measured on this 2-core machine, 300 s walk with the test PD, ``time.perf_counter``
 around each ``step()``): 100 us per step, real-time factor 10 (75-140 us depending on
@@ -422,6 +424,7 @@ class LipeTreadmillRig:
         if not step_size_s > 0.0:
             raise ConfigError(f"{name}: step_size_s must be > 0, got {step_size_s}")
         self.start_legs_rad = start_legs_rad
+        self.start_free_knees: tuple[bool, bool] = (False, False)
         if reflected_inertia_kgm2 is not None:
             params = replace(params, reflected_inertia_kgm2=float(reflected_inertia_kgm2))
         self.params = params
@@ -731,6 +734,10 @@ class LipeTreadmillRig:
             state = sd.GetSystemState(exu.ConfigurationType.Current)
             state[1] = [0.0] * len(state[1])  # velocities: at rest
             sd.SetSystemState(state, exu.ConfigurationType.Initial)
+            for leg, free in zip(self._legs, self.start_free_knees, strict=True):
+                if free:  # a leg the gait starts in its swing: its lock released
+                    leg.latch.locked = False
+                    self._set_knee(leg, False)
             self._solver.initialize()
         except StepError as err:
             raise InitError(f"{self.name}: settling the standing posture failed: {err}") from err

@@ -14,9 +14,9 @@ controller:
   fmu: pd_trajectory
   # same gait as lipe_treadmill_quick.yaml (designed for the real actuator and passive knee)
   parameters: {kp: 400.0, kd: 60.0, tau_max: 120.0, tau_max_backdrive: 85.0, inertia_ff_kgm2: 8.0,
-               swing_peak_fraction: 0.65, swing_overshoot: 0.25, swing_start_slope: 0.0,
+               swing_peak_fraction: 0.62, swing_overshoot: 0.59, swing_start_slope: 0.3,
                swing_end_slope: 1.0}
-gait: {speed_mps: 0.6, cadence_spm: 61, stance_fraction: 0.5, ramp_s: 3.0, start: step}  # as lipe_treadmill_quick.yaml
+gait: {speed_mps: 0.6, cadence_spm: 59.1, stance_fraction: 0.384, ramp_s: 3.0, start: step}  # as lipe_treadmill_quick.yaml
 duration_s: 16200
 step_s: 0.001
 recording: {rate_hz: 10}

@@ -11,26 +11,31 @@ controller:
   # The rig's gait (docs/decisions.md, "The rig's gait: a step, a swing time, a belt"):
   # reflected rotor inertia feed-forward (7.83 kg m^2 in the mechanics, rounded), a low kp
   # (the stance leg follows the belt; the stance reference is the belt's own kinematics),
-  # and the quintic swing: fast hip flexion to 1.25 A at 65 % of the swing (the free shank
-  # lags, the knee flexes, the foot clears the belt), then hold and retract (the shank swings
+  # and the quintic swing: from toe-off still moving back with the belt (start slope 0.3:
+  # the rear foot is on the belt until the front one lands), a hip flexion burst to 1.59 A
+  # (27 deg of thigh flexion: it lifts the toe-down foot off the belt) at 62 % of the swing
+  # (the free shank lags, the knee flexes), then hold and retract (the shank swings
   # through, the knee extends and relocks), landing with the belt's speed (end slope 1: no
   # slip at heel strike).  tau_max_backdrive: a back-driven gear delivers about command /
   # efficiency + friction (85 -> <= 114 N*m up to 1 rad/s).
   parameters: {kp: 400.0, kd: 60.0, tau_max: 120.0, tau_max_backdrive: 85.0, inertia_ff_kgm2: 8.0,
-               swing_peak_fraction: 0.65, swing_overshoot: 0.25, swing_start_slope: 0.0,
+               swing_peak_fraction: 0.62, swing_overshoot: 0.59, swing_start_slope: 0.3,
                swing_end_slope: 1.0}
-# The rig starts in a step (left leg +A, right -A, knees locked) and the gait clock follows
-# the belt's 3 s ramp at full amplitude: the stance sweeps with the belt from the first step.
-# Cadence 61 at stance 0.5: a 0.59 m step (A = 21.5 deg: the pelvis guide stays off its stop,
-# the rear ankle passes the 10 deg that unlocks the knee) and a 0.98 s swing (the shank's
-# pendulum unlocks and relocks the knee in it); other belt speeds keep both (cadence and
-# stance fraction follow, bench/lipe_walk_robustness.py gait_for_belt).
+# The rig starts in a step (left leg +A, knees locked; at this stance the right leg starts
+# in its swing, its lock released) and the gait clock follows the belt's 3 s ramp at full
+# amplitude: the stance sweeps with the belt from the first step.  Cadence 59.1 at stance
+# 0.384: a 0.47 m step (A = 17 deg: the pelvis guide stays off its stop, the rear ankle
+# passes the 10 deg that unlocks the knee) and a 1.25 s swing (its flexion burst within the
+# motor's envelope at the 23.1 V cutoff, bench/lipe_motor_envelope.py; the shank's pendulum
+# unlocks and relocks the knee in it).  The swing outlasts the stance: twice a stride, for
+# 0.24 s, the rear foot rides the belt behind while the front one has not landed.  Other
+# belt speeds keep step and swing time (cadence and stance fraction follow,
+# bench/lipe_walk_robustness.py gait_for_belt).
 # Issue 20 (docs/decisions.md, "The shipped gait slams the knee"): the swing knee still
-# arrives in its lock at ~3 rad/s, which jolts the thigh and the 8.33 kg m^2 rotor
+# arrives in its lock at ~2.5 rad/s, which jolts the thigh and the 8.33 kg m^2 rotor
 # (load-side tau_joint ~250 N m once per stride: the torque check is a WARN until the knee
-# lock's compliance or the swing changes), and the flexion burst needs more than the motor's
-# envelope at the 23.1 V cutoff (bench/lipe_motor_envelope.py).
-gait: {speed_mps: 0.6, cadence_spm: 61, stance_fraction: 0.5, ramp_s: 3.0, start: step}
+# lock's compliance or the swing changes).
+gait: {speed_mps: 0.6, cadence_spm: 59.1, stance_fraction: 0.384, ramp_s: 3.0, start: step}
 duration_s: 60
 step_s: 0.001
 recording: {rate_hz: 100}       # -> results/lipe_treadmill_quick.mcap

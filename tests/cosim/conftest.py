@@ -71,7 +71,7 @@ def two_joint_cycle_metrics():
 
 
 # -- short LIPE runs for the result-file tools (test_report, test_export, test_foxglove) -------
-LIPE_S = 6.0  # one gait cycle (the step start: wraps at 3.47, 5.44 s): /cycles has a record
+LIPE_S = 6.0  # one gait cycle (the step start: wraps at 3.53, 5.56 s): /cycles has a record
 POSE_INSTANTS_MS = (1000, 2500, 4000)  # recorded samples (100 Hz) where the poses are captured
 
 

@@ -214,6 +214,19 @@ def test_start_in_a_step():
         LipeTreadmillRig(LipeRigParams(), start_legs_rad=(0.8, -0.8)).initialize(0.0)
 
 
+def test_start_in_a_step_with_the_rear_leg_in_its_swing():
+    """A stance shorter than half the stride starts the right leg (phase 0.5) in its swing:
+    the rig releases its knee's lock after the settling (cosim/devices.py _gait_start), the
+    front knee stays locked, and the latch relocks the free knee by its own rule."""
+    amp = GaitParams(cadence_spm=59.1, stance_fraction=0.384).amplitude_rad  # 17 deg
+    rig = LipeTreadmillRig(LipeRigParams.from_yaml(), start_legs_rad=(amp, -0.5 * amp))
+    rig.start_free_knees = (False, True)
+    rig.initialize(0.0)
+    assert rig.y[OUT["knee_locked"]] == [1.0, 0.0]
+    assert rig.y[OUT["knee_locked_angle"].start + 1] == 0.0  # free: no locked angle
+    assert rig.y[OUT["guide_margin"].start] > 0.0
+
+
 def test_belt_friction_law_when_sliding():
     """Hips held stiffly, belt running: the feet slide and F_t = -mu F_n (Coulomb)."""
     rig = LipeTreadmillRig(LipeRigParams.from_yaml())
