@@ -2,9 +2,10 @@
 
 Full-fidelity gait cycles between cycle-averaged jumps of the slow states
 (cosim/endurance.py); the comparison with a full-fidelity run is bench/endurance_accuracy.py.
-Here: the run ends at the battery cutoff (the model predicts ~3.4 h, LIPE published 4.5 h:
-docs/decisions.md), its checks are evaluated, and its energy bookkeeping is consistent with
-the battery's own state and with the jump log.
+Here: the run lasts its 4.5 h (the rig's gait of cadence 59.1 draws ~53 W; the cadence-61 gait
+reached the cutoff at 3.70 h: docs/decisions.md, "The 4.5 h endurance"), its checks are
+evaluated, and its energy bookkeeping is consistent with the battery's own state and with the
+jump log.  The cutoff inside a jump is tests/cosim/test_endurance.py's.
 """
 
 import pytest
@@ -27,11 +28,11 @@ def endurance(tmp_path_factory):
     return sc, result, read_run(out)
 
 
-def test_runs_to_cutoff_with_checks_and_a_jump_log(endurance):
+def test_runs_its_4h30_with_checks_and_a_jump_log(endurance):
     sc, result, run = endurance
-    assert result.status == "cutoff" and 10000.0 < result.t_end_s < sc.duration_s
+    assert result.status == "completed" and result.t_end_s == pytest.approx(sc.duration_s)
     v = {x.name: x for x in result.verdicts}
-    assert not v["battery_lasts_4h30"].passed and "off by 0.5" in v["battery_lasts_4h30"].message
+    assert v["battery_lasts_4h30"].passed
     assert v["winding_temperature"].passed
     # a warning: the knee-relock impacts on the load side (docs/decisions.md)
     assert v["hip_torque_repeated_peak"].severity == "warn"
@@ -39,12 +40,11 @@ def test_runs_to_cutoff_with_checks_and_a_jump_log(endurance):
     summary = run.last_json("/summary")
     assert summary["jumped_s"] == pytest.approx(sum(d["dt_s"] for d in jumps), abs=1e-6)
     assert summary["jumped_s"] > 0.95 * result.t_end_s  # full fidelity < 5 % of the time
-    assert jumps[-1]["reason"] == "cutoff"
+    assert jumps[-1]["reason"] == "end"
     e = run.topics["endurance"]
     slow = e.column("slow_sample") > 0.5
     assert slow.sum() == len(jumps)  # one marked sample at the end of every jump
-    cut = [d for _, d in run.json["/events"] if d["kind"] == "battery_cutoff"]
-    assert cut and cut[0]["t_s"] == pytest.approx(result.t_end_s)
+    assert not [d for _, d in run.json.get("/events", []) if d["kind"] == "battery_cutoff"]
 
 
 def test_energy_is_consistent_with_the_battery_state(endurance):
@@ -58,7 +58,7 @@ def test_energy_is_consistent_with_the_battery_state(endurance):
     soc_end = b.column("soc")[-1]
     e_ocv = p.ocv_energy_J(1.0) - p.ocv_energy_J(soc_end)
     assert e_batt == pytest.approx(e_ocv, rel=0.01)  # OCV(T) and charge phases aside
-    assert 0.0 < soc_end < 0.1
+    assert 0.05 < soc_end < 0.25  # 0.14 measured: the pack outlasts the 4.5 h
 
 
 def test_inspect_reports_the_jumps(endurance, capsys):
