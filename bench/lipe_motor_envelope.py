@@ -25,7 +25,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from cosim.results import read_run  # noqa: E402
+from cosim.results import RunData, read_run  # noqa: E402
 from electrical.battery_params import BatteryParams  # noqa: E402
 from electrical.drive_params import DriveParams  # noqa: E402
 from electrical.motor_params import MotorParams  # noqa: E402
@@ -34,11 +34,12 @@ from electrical.parameters import load_part  # noqa: E402
 PARTS = ROOT / "electrical" / "parts"
 
 
-def envelope(path: Path, after_s: float = 0.0) -> dict:
+def envelope(path: Path | RunData, after_s: float = 0.0) -> dict:
+    """The envelope's figures of a run (its MCAP file, or the run as read)."""
     motor = load_part(PARTS / "ec90flat_24v.yaml", MotorParams)
     drive = load_part(PARTS / "lipe_hip_drive.yaml", DriveParams)
     batt = load_part(PARTS / "lipo_7s_10ah.yaml", BatteryParams)
-    run = read_run(path)
+    run = path if isinstance(path, RunData) else read_run(path)
     m, b = run.topics["motors"], run.topics["battery"]
     sel = m.t_s >= after_s
     sag = float(np.max((b.column("v_ocv") - b.column("v_bus"))[b.t_s >= after_s]))

@@ -5,6 +5,7 @@ results: the SOC falls by the integrated battery current, the hip torque is non-
 periodic at the stride period, every CAN frame is delivered in time.
 """
 
+import importlib.util
 from pathlib import Path
 
 import numpy as np
@@ -235,11 +236,26 @@ def test_gait_cycle_metrics_are_recorded(quick_run):
         assert c["step_length_m"] == pytest.approx(sc.gait.speed_mps * stride / 2, rel=1e-3)
         assert 0.0 < c["energy_per_m_J"] < 1000.0
         assert set(c["peak_tau_Nm"]) == {"hip_l", "hip_r"}
-        # load side: the knee-relock impacts, 330-370 N m (docs/decisions.md), bounded
+        # load side: the knee-relock impacts, ~250 N m (docs/decisions.md), bounded
         assert 0.0 < max(c["peak_tau_Nm"].values()) < 500.0
         assert 0.0 < min(c["rmse_rad"].values())
         # measured 0.31-0.32 m along a 0.25 m foot (heel to toe-tip roll plus slip on the belt)
         assert all(0.15 < x < 0.4 for x in c["cop_excursion_m"].values())
+
+
+def test_the_motor_stays_inside_its_envelope_at_the_cutoff_voltage(quick_run):
+    # issue 20: |R i + k omega| <= m (23.1 V - the run's sag), |i| <= the peak current, every
+    # sample from the start (bench/lipe_motor_envelope.py; margin ~0.3 V in the 60 s walk)
+    _, _, run = quick_run
+    spec = importlib.util.spec_from_file_location(
+        "lipe_motor_envelope", PROJECT_ROOT / "bench" / "lipe_motor_envelope.py"
+    )
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    e = bench.envelope(run)
+    for name, j in e["joints"].items():
+        assert j["outside_share"] == 0.0, (name, j)
+        assert j["worst_voltage_margin_V"] > 0.0
 
 
 def test_a_check_names_a_port_not_a_prefix(quick_run):
