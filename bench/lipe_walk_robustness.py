@@ -128,7 +128,11 @@ def run_case(case: tuple[str, dict, float, float, tuple]) -> tuple[str, dict, bo
     got = {v.name: (v.value, v.passed) for v in result.verdicts}
     walk = {c: got.get(c, (float("nan"), False)) for c, _, _ in COLUMNS}
     walk |= {c + "@steady": got.get(c + "@steady", (float("nan"), False)) for c, _, _ in COLUMNS}
-    met = result.status == "completed" and all(p for _, p in walk.values())
+    # walks: the run completed and every walk check passed (the torque check is shown beside
+    # them, not part of walking: docs/decisions.md, "The shipped gait slams the knee")
+    met = result.status == "completed" and all(
+        p for c, (_, p) in walk.items() if c.startswith("walk_")
+    )
     return name, walk, met, result.status
 
 
@@ -152,7 +156,8 @@ def table(rows: list[tuple[str, dict, bool, str]], seconds: float) -> str:
     lines += [
         "",
         f"{seconds:g} s each; **x** = the limit is missed ({limits}); the second group: the "
-        f"same checks from {STEADY_S:g} s on (units as in the first).",
+        f"same checks from {STEADY_S:g} s on (units as in the first); walks = the run "
+        "completed with every walk check passed, in both groups (the torque is not one).",
     ]
     return "\n".join(lines)
 
