@@ -27,16 +27,12 @@ import sys
 import tempfile
 from pathlib import Path
 
+from lipe_walk_robustness import COLUMNS  # bench/ (scripts run from bench/)
+
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIO = ROOT / "scenarios" / "lipe_treadmill_quick.yaml"
-CHECKS = (
-    ("walk_stance_knee_locked", "knee [deg]", 57.29578),
-    ("walk_knees_lock_in_stance", "locked", 1.0),
-    ("walk_foot_slip_per_step", "slip [mm]", 1000.0),
-    ("walk_guide_off_its_stops", "guide [mm]", 1000.0),
-    ("walk_hip_tracking_rms", "RMS [deg]", 57.29578),
-    ("hip_torque_repeated_peak", "torque [N m]", 1.0),
-)
+# the walk checks and the torque check, with the unit each is shown in: the robustness bench's
+CHECKS = COLUMNS
 WALK = tuple(name for name, _, _ in CHECKS[:5])
 
 
