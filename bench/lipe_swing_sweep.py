@@ -27,13 +27,10 @@ import sys
 import tempfile
 from pathlib import Path
 
-from lipe_walk_robustness import COLUMNS  # bench/ (scripts run from bench/)
+from lipe_walk_robustness import COLUMNS, WALK  # bench/ (scripts run from bench/)
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIO = ROOT / "scenarios" / "lipe_treadmill_quick.yaml"
-# the walk checks and the torque check, with the unit each is shown in: the robustness bench's
-CHECKS = COLUMNS
-WALK = tuple(name for name, _, _ in CHECKS[:5])
 
 
 def gait_of(a_deg: float, swing_s: float, speed_mps: float = 0.6, leg_m: float = 0.8) -> dict:
@@ -72,7 +69,7 @@ def run_case(job: tuple[str, dict, float, float]) -> tuple[str, dict]:
     return name, {
         "status": result.status,
         "envelope": envelope(out, after_s),
-        "checks": {c: got.get(c, (math.nan, False)) for c, _, _ in CHECKS},
+        "checks": {c: got.get(c, (math.nan, False)) for c, _, _ in COLUMNS},
         "path": str(out),
     }
 
@@ -89,7 +86,7 @@ def row(name: str, res: dict) -> str:
         f"{worst['worst_torque_Nm']:.3f}",
         f"{worst['worst_voltage_margin_V']:+.2f}",
     ]
-    for check, _, scale in CHECKS:
+    for check, _, scale in COLUMNS:
         value, passed = res["checks"][check]
         cells.append(f"{value * scale:.3g}" + ("" if passed else " x"))
     walks = res["status"] == "completed" and all(res["checks"][c][1] for c in WALK)
@@ -111,7 +108,7 @@ def main() -> None:
         name, settings = parse_case(text)
         jobs.append((name, {**base, **settings}, args.seconds, args.after))
     head = ["case", "outside L [%]", "outside R [%]", "worst [rad/s]", "at [N m]", "margin [V]"]
-    head += [label for _, label, _ in CHECKS] + ["walks"]
+    head += [label for _, label, _ in COLUMNS] + ["walks"]
     print("| " + " | ".join(head) + " |")
     print("|---|" + "---:|" * (len(head) - 2) + "---|")
     ctx = multiprocessing.get_context("spawn")

@@ -66,6 +66,8 @@ COLUMNS = (
     ("walk_hip_tracking_rms", "tracking RMS [deg]", 57.29578),
     ("hip_torque_repeated_peak", "hip torque [N m]", 1.0),
 )
+# walking: these checks, not the torque (docs/decisions.md, "The shipped gait slams the knee")
+WALK = tuple(name for name, _, _ in COLUMNS if name.startswith("walk_"))
 STEADY_S = 10.0  # the start-up (3 s ramp) and the first cycles after it are over
 # controller gains are given as factors of the scenario's values
 GAINS = ("controller.parameters.kp", "controller.parameters.kd")
@@ -128,11 +130,7 @@ def run_case(case: tuple[str, dict, float, float, tuple]) -> tuple[str, dict, bo
     got = {v.name: (v.value, v.passed) for v in result.verdicts}
     walk = {c: got.get(c, (float("nan"), False)) for c, _, _ in COLUMNS}
     walk |= {c + "@steady": got.get(c + "@steady", (float("nan"), False)) for c, _, _ in COLUMNS}
-    # walks: the run completed and every walk check passed (the torque check is shown beside
-    # them, not part of walking: docs/decisions.md, "The shipped gait slams the knee")
-    met = result.status == "completed" and all(
-        p for c, (_, p) in walk.items() if c.startswith("walk_")
-    )
+    met = result.status == "completed" and all(walk[c][1] and walk[c + "@steady"][1] for c in WALK)
     return name, walk, met, result.status
 
 
