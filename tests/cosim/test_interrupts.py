@@ -122,33 +122,46 @@ def test_a_signal_between_a_pipe_messages_header_and_payload(tmp_path, monkeypat
 
 @pytest.mark.long
 def test_signals_at_random_instants(tmp_path):
-    """20 runs, each signalled by a thread at a random wall-clock instant of its loop."""
+    """20 runs, each signalled by a thread at a random wall-clock instant of its loop.
+
+    The run lasts several times the longest delay, so nearly every signal lands inside it; one
+    that lands after the run (a fast machine) meets the test's own handler, not the default
+    one, which would end pytest itself."""
     rng = random.Random(20261225)
+    late: list[int] = []
+    old = {
+        s: signal.signal(s, lambda n, _f: late.append(n)) for s in (signal.SIGINT, signal.SIGTERM)
+    }
     interrupted = 0
-    for i in range(20):
-        signum = rng.choice((signal.SIGINT, signal.SIGTERM))
-        delay = rng.uniform(0.0, 0.4)
-        path = tmp_path / f"r{i}.mcap"
-        master = Master(_scenario(2.0), path)
-        started = threading.Event()
-        master.step_hooks.append(lambda t, s=started: s.set())
+    try:
+        for i in range(20):
+            signum = rng.choice((signal.SIGINT, signal.SIGTERM))
+            delay = rng.uniform(0.0, 0.4)
+            path = tmp_path / f"r{i}.mcap"
+            master = Master(_scenario(6.0), path)
+            started = threading.Event()
+            master.step_hooks.append(lambda t, s=started: s.set())
 
-        def send(s=signum, d=delay, ev=started):
-            ev.wait(30.0)
-            time.sleep(d)
-            os.kill(os.getpid(), s)
+            def send(s=signum, d=delay, ev=started):
+                ev.wait(30.0)
+                time.sleep(d)
+                os.kill(os.getpid(), s)
 
-        th = threading.Thread(target=send)
-        th.start()
-        result = master.run(progress=False)
-        th.join()
-        if result.status == "completed":  # the signal came after the last step
-            time.sleep(0.05)
-            continue
-        assert (result.status, result.signum) == ("interrupted", signum), (i, delay)
-        assert_interrupted(path, signum)
-        interrupted += 1
-    assert interrupted >= 15
+            th = threading.Thread(target=send)
+            th.start()
+            result = master.run(progress=False)
+            th.join()
+            if result.status == "completed":  # the signal came after the last step
+                time.sleep(0.05)
+                assert late.pop() == signum, (i, delay)
+                continue
+            assert (result.status, result.signum) == ("interrupted", signum), (i, delay)
+            assert_interrupted(path, signum)
+            interrupted += 1
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+    assert not late and interrupted >= 15
 
 
 def _cli(args, **kw) -> subprocess.Popen:
