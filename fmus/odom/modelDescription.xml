@@ -201,7 +201,7 @@
     <ScalarVariable name="dlsp_area_high" valueReference="116" causality="parameter" variability="tunable" description="(same source)">
       <Real start="0.42" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="p_kgm" valueReference="117" causality="parameter" variability="tunable" description="p = -m2 d2 - (m3+m4+m5+m6) l2 (controller/odom.py eight_link_mass_parameters, 90 kg system)">
+    <ScalarVariable name="p_kgm" valueReference="117" causality="parameter" variability="tunable" description="p = -m2 d2 - (m3+m4+m5+m6) l2 (mechanics/cuhk_exo.py eight_link_mass_parameters, 90 kg system)">
       <Real unit="kg*m" start="-29.02"/>
     </ScalarVariable>
     <ScalarVariable name="r_kgm" valueReference="118" causality="parameter" variability="tunable" description="r = m5 d5 + m6 l5 (same source)">

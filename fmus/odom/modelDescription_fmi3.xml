@@ -81,7 +81,7 @@
     <Float64 name="slsp_area_high" valueReference="114" causality="parameter" variability="tunable" start="0.42" min="0.0" max="1.0" description="(docs/reference.md, CUHK-EXO)"/>
     <Float64 name="dlsp_area_low" valueReference="115" causality="parameter" variability="tunable" start="0.3" min="0.0" max="1.0" description="desired COP area in DLSP, front foot -&gt; crutch tips (docs/reference.md: defined as the SLSP area)"/>
     <Float64 name="dlsp_area_high" valueReference="116" causality="parameter" variability="tunable" start="0.42" min="0.0" max="1.0" description="(same source)"/>
-    <Float64 name="p_kgm" valueReference="117" causality="parameter" variability="tunable" unit="kg*m" start="-29.02" description="p = -m2 d2 - (m3+m4+m5+m6) l2 (controller/odom.py eight_link_mass_parameters, 90 kg system)"/>
+    <Float64 name="p_kgm" valueReference="117" causality="parameter" variability="tunable" unit="kg*m" start="-29.02" description="p = -m2 d2 - (m3+m4+m5+m6) l2 (mechanics/cuhk_exo.py eight_link_mass_parameters, 90 kg system)"/>
     <Float64 name="r_kgm" valueReference="118" causality="parameter" variability="tunable" unit="kg*m" start="4.696" description="r = m5 d5 + m6 l5 (same source)"/>
     <Float64 name="q_kg" valueReference="119" causality="parameter" variability="tunable" unit="kg" start="83.4" min="0.0" description="q = sum of the masses of links 1-6, arm + crutch links excluded (eq. 15; same source)"/>
     <Float64 name="phi_max_rad" valueReference="120" causality="parameter" variability="tunable" unit="rad" start="0.2" min="0.0" description="|hip modification| limit (estimate)"/>

@@ -96,7 +96,7 @@ P = [
     ("slsp_area_high", "tunable", None, 0.42, 0.0, 1.0, f"({REF})"),
     ("dlsp_area_low", "tunable", None, 0.30, 0.0, 1.0, "desired COP area in DLSP, front foot -> crutch tips (docs/reference.md: defined as the SLSP area)"),
     ("dlsp_area_high", "tunable", None, 0.42, 0.0, 1.0, "(same source)"),
-    ("p_kgm", "tunable", "kg*m", -29.02, None, None, "p = -m2 d2 - (m3+m4+m5+m6) l2 (controller/odom.py eight_link_mass_parameters, 90 kg system)"),
+    ("p_kgm", "tunable", "kg*m", -29.02, None, None, "p = -m2 d2 - (m3+m4+m5+m6) l2 (mechanics/cuhk_exo.py eight_link_mass_parameters, 90 kg system)"),
     ("r_kgm", "tunable", "kg*m", 4.696, None, None, "r = m5 d5 + m6 l5 (same source)"),
     ("q_kg", "tunable", "kg", 83.4, 0.0, None, "q = sum of the masses of links 1-6, arm + crutch links excluded (eq. 15; same source)"),
     ("phi_max_rad", "tunable", "rad", 0.2, 0.0, None, "|hip modification| limit (estimate)"),
