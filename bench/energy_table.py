@@ -1,26 +1,34 @@
 """The LIPE energy table: where the battery's energy goes, each sink with its provenance.
 
-    .venv/bin/python bench/energy_table.py [--scenario FILE] [--duration S] [--write]
+    .venv/bin/python bench/energy_table.py [--scenario FILE] [--duration S] [--set KEY=VALUE]
+        [--write]
 
 Runs the scenario (default: the 60 s quick walk), takes each energy sink's integral
 (electrical/system.py ``SINKS``) over the walk after the start-up ramp, and prints a table
-of mean power and share with the model and part-file values behind each sink.  ``--write``
-puts it into docs/lipe_energy.md between its markers (the rest of that file is kept).
+of mean power and share with the model and part-file values behind each sink, then the hip
+work split by support (single stance, double stance, swing; positive and negative mean
+power of tau_joint * qd, a foot loaded above cosim/cycle_metrics.py ``LOADED_N``).
+``--set dummy.mass_kg=77`` runs with a scenario setting changed (`Scenario.with_settings`).
+``--write`` puts both into docs/lipe_energy.md between its markers (the rest of that file is
+kept).
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 import tempfile
 from pathlib import Path
 
 import numpy as np
 from doc_section import write_section  # bench/doc_section.py (scripts run from bench/)
 
+from cosim.cycle_metrics import LOADED_N
 from cosim.master import run_scenario
 from cosim.results import read_run
 from cosim.scenario import PROJECT_ROOT, load_scenario
 from electrical.system import SINKS
+from exocore.errors import ConfigError
 
 SCENARIO = PROJECT_ROOT / "scenarios" / "lipe_treadmill_quick.yaml"
 DOC = PROJECT_ROOT / "docs" / "lipe_energy.md"
@@ -68,19 +76,73 @@ def table(path: Path, t_from_s: float) -> str:
     )
 
 
+def hip_power(run, t_from_s: float, t_to_s: float = float("inf")) -> tuple[dict, float]:
+    """Per hip, the mean positive and negative power of tau_joint * qd [W] over
+    [t_from_s, t_to_s] by support ("single", "double", "swing"; the three partition the
+    samples), and the double-stance share of the time."""
+    j, c = run.topics["joints"], run.topics["contact"]
+    t = j.t_s
+    sel = (t >= t_from_s) & (t <= t_to_s)
+    dt, span = t[1] - t[0], t[sel][-1] - t[sel][0]
+    loaded = {s: c.column(f"foot_fn_{s}")[sel] > LOADED_N for s in ("l", "r")}
+    both = loaded["l"] & loaded["r"]
+    out = {}
+    for s in ("l", "r"):
+        p = (j.column(f"tau_joint_hip_{s}") * j.column(f"qd_hip_{s}"))[sel]
+        masks = {"single": loaded[s] & ~both, "double": both, "swing": ~loaded[s]}
+        out[s] = {
+            k: (p[m & (p > 0.0)].sum() * dt / span, p[m & (p < 0.0)].sum() * dt / span)
+            for k, m in masks.items()
+        }
+    return out, float(both.mean())
+
+
+def hip_work(run, t_from_s: float) -> str:
+    """`hip_power` as a table."""
+    power, double = hip_power(run, t_from_s)
+    rows = [
+        "| hip | single stance + / - [W] | double stance + / - [W] | swing + / - [W] | net [W] |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    for s, parts in power.items():
+        cells = [f"+{pos:.2f} / {neg:.2f}" for pos, neg in parts.values()]
+        net = sum(pos + neg for pos, neg in parts.values())
+        rows.append(f"| {s} | {' | '.join(cells)} | {net:+.2f} |")
+    return "\n".join(
+        [f"Hip work by support (double stance {100.0 * double:.1f} % of the time):", "", *rows]
+    )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenario", type=Path, default=SCENARIO)
     ap.add_argument("--duration", type=float, help="simulated seconds (default: the scenario's)")
     ap.add_argument("--from", dest="t_from", type=float, default=10.0, help="start [s]")
+    ap.add_argument(
+        "--set",
+        dest="settings",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="a scenario setting, e.g. dummy.mass_kg=77 (repeatable)",
+    )
     ap.add_argument("--write", action="store_true", help=f"update {DOC.name}")
     args = ap.parse_args()
     sc = load_scenario(args.scenario)
     if args.duration is not None:
         sc = sc.with_settings({"duration_s": args.duration})
+    if args.settings:
+        try:
+            sc = sc.with_settings(args.settings)
+        except ConfigError as err:
+            print(f"energy_table: {err}", file=sys.stderr)
+            raise SystemExit(2) from None
     out = Path(tempfile.mkdtemp(prefix="exocosim_energy_")) / "run.mcap"
     run_scenario(sc, out, progress=False)
     text = table(out, args.t_from)
+    run = read_run(out)
+    if "contact" in run.topics:  # a rig with feet on a belt or floor (LIPE)
+        text += "\n\n" + hip_work(run, args.t_from)
     print(text)
     if args.write:
         write_section(DOC, BEGIN, END, text)

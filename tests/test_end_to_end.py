@@ -268,3 +268,28 @@ def test_a_check_names_a_port_not_a_prefix(quick_run):
     shares = [float(c.column(f).mean()) for f in c.select("knee_locked")]
     assert v.value == pytest.approx(min(shares), abs=0.02)  # 100 Hz record vs every step
     assert 0.3 < v.value < 0.8
+
+
+def test_the_hip_work_split_matches_the_online_cycle_power(quick_run, monkeypatch):
+    # bench/energy_table.py: single stance, double stance and swing partition the recorded
+    # samples (100 Hz); their net equals the cycles' mean power (cosim/cycle_metrics.py, every
+    # 1 ms step) over the same cycles, to the sampling's error (a cycle's power peaks at 85 W)
+    _, _, run = quick_run
+    monkeypatch.syspath_prepend(str(PROJECT_ROOT / "bench"))
+    spec = importlib.util.spec_from_file_location(
+        "energy_table", PROJECT_ROOT / "bench" / "energy_table.py"
+    )
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    cycles = [c for _, c in run.json["/cycles"] if c["t_start_s"] >= 2.0]
+    assert len(cycles) >= 2
+    t0, t1 = cycles[0]["t_start_s"], cycles[-1]["t_end_s"]
+    power, double = bench.hip_power(run, t0, t1)
+    assert 0.2 < double < 0.5  # the rear foot rides the belt before the front one lands
+    for s, parts in power.items():
+        assert all(pos >= 0.0 >= neg for pos, neg in parts.values())
+        net = sum(pos + neg for pos, neg in parts.values())
+        online = sum(c["mean_power_W"][f"hip_{s}"] * c["stride_time_s"] for c in cycles)
+        online /= sum(c["stride_time_s"] for c in cycles)
+        # measured: 0.83 / 1.00 W sampled against 0.95 / 0.99 W online; a dropped part ~2 W
+        assert net == pytest.approx(online, abs=0.2), (s, net, online)
