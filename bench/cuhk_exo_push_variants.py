@@ -12,9 +12,11 @@ scenarios/cuhk_exo_push_pd.yaml and cuhk_exo_push_odom.yaml to ``--seconds`` (39
 pushes, the forward one at 25.5 s and the backward one at 37.5 s) and prints per run the
 COP recovery after each push (bench/cuhk_exo_push.py ``recovery``: back inside its area for
 0.1 s; None = not within the run), the share of time the COP is outside after the 3 s ramp,
-the front ankle at the end and whether the COM fell below 0.8 m.  ``--scenarios``: other
-scenarios (e.g. ``cuhk_exo_walk`` to 66 s: the undisturbed walk, ``--ctl odom_enable=0`` for
-PD only).
+the front ankle at the end and whether the COM fell below 0.8 m; per 6 s single step the
+step and the front ankle's advance (bench/cuhk_exo_cosim.py ``summary``: front - rear ankle
+at the end of each single step, up to a fall: COM below 0.6 m or |pitch| > 0.7 rad).
+``--scenarios``: other scenarios (e.g. ``cuhk_exo_walk`` to 66 s: the undisturbed walk,
+``--ctl odom_enable=0`` for PD only).
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ from pathlib import Path
 def _run(job: tuple) -> dict:
     name, arm, ctl, seconds, out_dir = job
     import mechanics.cuhk_exo as ce
+    from bench.cuhk_exo_cosim import summary
     from bench.cuhk_exo_push import recovery
     from cosim.master import Master
     from cosim.results import read_run
@@ -52,6 +55,7 @@ def _run(job: tuple) -> dict:
     k, c = r.topics["controller"], r.topics["contact"]
     pushes = [e.at_s for e in sc.events if e.action == "push" and e.force_N[0] != 0.0]
     rec = [recovery(k.t_s, k.column("cop_outside"), t0) for t0 in pushes if t0 < seconds]
+    steps = summary(path)
     return {
         "scenario": name,
         "status": res.status,
@@ -59,6 +63,9 @@ def _run(job: tuple) -> dict:
         "cop_outside": round(float(k.column("cop_outside")[k.t_s > 3.0].mean()), 3),
         "front_ankle_m": round(float(c.column("front_foot_x")[-1]), 3),
         "fell": bool((c.column("cog_y") < 0.8).any()),
+        "fell_at": steps["fell_at"],
+        "steps_m": steps["steps"],
+        "front_advance_m": steps["front_advance"],
     }
 
 
