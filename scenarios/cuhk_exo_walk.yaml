@@ -41,8 +41,8 @@ checks:
   # joint torques within the drives: the reducer's 120 N*m repeated peak (hd_size20_160.yaml)
   # time the COP spends outside odom's published desired areas (30-42 % of stance foot -> tips in
   # SLSP, of front foot -> tips in DLSP: docs/reference.md "defined the same way") at its 50 Hz
-  # updates, after the 3 s ramp: below half of the time (issue 21); measured 0.219 (50 kg 0.189,
-  # 100 kg 0.401: bench/cuhk_exo_cosim.py --wearer-kg)
+  # updates, after the 3 s ramp: below half of the time (issue 21); measured 0.223 (50 kg 0.201,
+  # 100 kg 0.417: bench/cuhk_exo_cosim.py --wearer-kg)
   - {name: cop_time_outside, signal: controller.cop_outside, reduce: mean, max: 0.5, after_s: 3.0}
   - {name: joint_torque_peak, signal: joints.tau_joint, reduce: max_abs, max: 120.0}
   - {name: winding_temperature, signal: motors.t_winding_degC, reduce: max, max: 125.0}
