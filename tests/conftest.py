@@ -1,4 +1,5 @@
-"""Fixtures shared by all tests: the crash-on-demand controller FMU (tests/fmus/crash_fmu.py).
+"""Fixtures shared by all tests: the crash-on-demand controller FMU (tests/fmus/crash_fmu.py)
+and the bench scripts as modules (bench/*.py, for tests of what they compute).
 
 pytest runs with --import-mode=importlib, so the helper module is loaded by its path.
 """
@@ -43,3 +44,30 @@ def crash_fmu(request, tmp_path_factory) -> Path:
 def crash_scenario():
     """``crash_scenario(tmp_path, fmu, at_s, kind, duration_s) -> (scenario path, env)``."""
     return crash_helper.crash_scenario
+
+
+BENCH = Path(__file__).resolve().parents[1] / "bench"
+
+
+@pytest.fixture(scope="session")
+def bench_script():
+    """``bench_script(name)``: bench/NAME.py loaded as a module (once a session), with bench/
+    on sys.path while it loads, as when it runs as a script (its sibling imports)."""
+
+    def load(name: str):
+        key = f"exocosim_bench_{name}"
+        if key not in sys.modules:
+            spec = importlib.util.spec_from_file_location(key, BENCH / f"{name}.py")
+            module = importlib.util.module_from_spec(spec)
+            sys.modules[key] = module  # before it runs: its dataclasses look themselves up
+            sys.path.insert(0, str(BENCH))
+            try:
+                spec.loader.exec_module(module)
+            except BaseException:
+                del sys.modules[key]
+                raise
+            finally:
+                sys.path.remove(str(BENCH))
+        return sys.modules[key]
+
+    return load

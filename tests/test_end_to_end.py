@@ -5,7 +5,6 @@ results: the SOC falls by the integrated battery current, the hip torque is non-
 periodic at the stride period, every CAN frame is delivered in time.
 """
 
-import importlib.util
 from pathlib import Path
 
 import numpy as np
@@ -243,19 +242,11 @@ def test_gait_cycle_metrics_are_recorded(quick_run):
         assert all(0.15 < x < 0.4 for x in c["cop_excursion_m"].values())
 
 
-def _bench(name: str):
-    """A bench script (bench/NAME.py) as a module."""
-    spec = importlib.util.spec_from_file_location(name, PROJECT_ROOT / "bench" / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-def test_the_motor_stays_inside_its_envelope_at_the_cutoff_voltage(quick_run):
+def test_the_motor_stays_inside_its_envelope_at_the_cutoff_voltage(quick_run, bench_script):
     # issue 20: |R i + k omega| <= m (23.1 V - the run's sag), |i| <= the peak current, every
     # sample from the start (bench/lipe_motor_envelope.py; margin ~0.3 V in the 60 s walk)
     _, _, run = quick_run
-    e = _bench("lipe_motor_envelope").envelope(run)
+    e = bench_script("lipe_motor_envelope").envelope(run)
     for name, j in e["joints"].items():
         assert j["outside_share"] == 0.0, (name, j)
         assert j["worst_voltage_margin_V"] > 0.0
@@ -273,13 +264,12 @@ def test_a_check_names_a_port_not_a_prefix(quick_run):
     assert 0.3 < v.value < 0.8
 
 
-def test_the_hip_work_split_matches_the_online_cycle_power(quick_run, monkeypatch):
+def test_the_hip_work_split_matches_the_online_cycle_power(quick_run, bench_script):
     # bench/energy_table.py: single stance, double stance and swing partition the recorded
     # samples (100 Hz); their net equals the cycles' mean power (cosim/cycle_metrics.py, every
     # 1 ms step) over the same cycles, to the sampling's error (a cycle's power peaks at 85 W)
     _, _, run = quick_run
-    monkeypatch.syspath_prepend(str(PROJECT_ROOT / "bench"))  # its doc_section import
-    bench = _bench("energy_table")
+    bench = bench_script("energy_table")
     cycles = [c for _, c in run.json["/cycles"] if c["t_start_s"] >= 2.0]
     assert len(cycles) >= 2
     t0, t1 = cycles[0]["t_start_s"], cycles[-1]["t_end_s"]

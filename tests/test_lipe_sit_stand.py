@@ -6,7 +6,6 @@ docs/lipe_sit_stand.md hold
 
 from __future__ import annotations
 
-import importlib.util
 import math
 
 import numpy as np
@@ -17,15 +16,6 @@ from cosim.results import read_run
 from cosim.scenario import PROJECT_ROOT, load_scenario
 
 SCENARIO = PROJECT_ROOT / "scenarios" / "lipe_sit_stand.yaml"
-
-
-def _bench():
-    spec = importlib.util.spec_from_file_location(
-        "lipe_sit_stand_bench", PROJECT_ROOT / "bench" / "lipe_sit_stand.py"
-    )
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
 
 
 @pytest.fixture(scope="module")
@@ -53,8 +43,8 @@ def test_every_check_passes(run):
     } <= names
 
 
-def test_the_figures_of_the_record(run):
-    f = _bench().figures(run[1])
+def test_the_figures_of_the_record(run, bench_script):
+    f = bench_script("lipe_sit_stand").figures(run[1])
     up, down = f["sit-to-stand"], f["stand-to-sit"]
     # measured 13.3 / 12.1 N m: the crutches carry the body, the hips its trunk (record)
     assert 5.0 < up["peak_hip_torque_Nm"] < 52.0 and 5.0 < down["peak_hip_torque_Nm"] < 52.0

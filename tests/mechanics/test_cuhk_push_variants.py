@@ -2,7 +2,6 @@
 model's parameters, and ``--trace`` prints the recorded samples (docs/cuhk_exo.md, "Step
 length": the push-off spring runs)."""
 
-import importlib.util
 import math
 from pathlib import Path
 
@@ -10,22 +9,12 @@ import numpy as np
 
 import mechanics.cuhk_exo as ce
 from cosim.results import read_run
-from cosim.scenario import PROJECT_ROOT
 
 
-def _bench():
-    spec = importlib.util.spec_from_file_location(
-        "cuhk_exo_push_variants", PROJECT_ROOT / "bench" / "cuhk_exo_push_variants.py"
-    )
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-def test_overrides_and_trace(tmp_path, monkeypatch):
+def test_overrides_and_trace(tmp_path, monkeypatch, bench_script):
     # _run replaces CuhkExoParams.from_yaml (it runs in a worker process): restore it after
     monkeypatch.setattr(ce.CuhkExoParams, "from_yaml", ce.CuhkExoParams.from_yaml)
-    b = _bench()
+    b = bench_script("cuhk_exo_push_variants")
     joints = {"ankle_stiffness_Nm_per_rad": 300.0, "ankle_neutral_deg": 4.0}
     job = ("cuhk_exo_walk", {"tip_ahead_m": 0.25}, {"odom_enable": 0.0}, joints, 50.0, 0.3,
            (0.1, 0.3, 0.1), str(tmp_path))  # fmt: skip

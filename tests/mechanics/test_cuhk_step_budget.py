@@ -1,27 +1,16 @@
 """bench/cuhk_exo_step_budget.py: the kinematic budget of the published offline gait on the
 CUHK-EXO model's segments (docs/cuhk_exo.md, "Step length"), against figures by hand."""
 
-import importlib.util
 import math
 
 import pytest
 
 from controller.odom import OdomParams
-from cosim.scenario import PROJECT_ROOT
 from mechanics.winter import winter_body
 
 
-def _bench():
-    spec = importlib.util.spec_from_file_location(
-        "cuhk_exo_step_budget", PROJECT_ROOT / "bench" / "cuhk_exo_step_budget.py"
-    )
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-def test_cuhk_step_budget_against_the_hand_figures():
-    b = _bench().budget(66.0)
+def test_cuhk_step_budget_against_the_hand_figures(bench_script):
+    b = bench_script("cuhk_exo_step_budget").budget(66.0)
     wb = winter_body(66.0, 1.70)
     leg = wb.thigh.length_m + wb.shank.length_m
     p = OdomParams()
