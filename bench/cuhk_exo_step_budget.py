@@ -3,9 +3,11 @@ step length against the published desired COP areas).  No simulation: the model'
 (Winter + exoskeleton links, mechanics/cuhk_exo.py) posed by odom's offline reference
 (controller/odom.py), feet flat, knees as the reference says.
 
-    PYTHONPATH=. .venv/bin/python bench/cuhk_exo_step_budget.py [--wearer-kg 66] [--lean-deg 0]
+    PYTHONPATH=. .venv/bin/python bench/cuhk_exo_step_budget.py [--wearer-kg 50 66 100]
+        [--lean-deg 0] [--tip-ahead-m M]
 
-Printed (one JSON line, lengths in m, from the stance ankle; :func:`budget`):
+Printed (one JSON line per wearer, 50 / 66 / 100 kg by default; lengths in m, from the stance
+ankle; :func:`budget`):
 
 - ``slsp``: the single stance with the trunk upright (ODOM's premise, eq. 15 with theta3
   fixed; ``--lean-deg`` leans the whole body forward about the stance ankle) and the stance
@@ -104,8 +106,9 @@ def budget(wearer_kg: float = 66.0, height_m: float = 1.70, lean_deg: float = 0.
     rise = leg * (1.0 - math.cos(rear))  # rear ankle above the front one, trunk upright
     foot_pitch = math.asin(min(1.0, rise / s["ball_x"]))  # rolled onto the ball
     ankle = rear - foot_pitch  # dorsiflexion left at the rear ankle (shank at -16 deg)
-    # the spring (neutral 0) pushes the heel up with k x dorsiflexion; the rear foot's load,
-    # through the ankle, pushes it down with load x (ankle -> ball): heel off below this load
+    # the spring (from its neutral angle) pushes the heel up with k x dorsiflexion; the rear
+    # foot's load, through the ankle, pushes it down with load x (ankle -> ball): heel off
+    # below this load
     neutral = math.radians(params.joints.ankle_neutral_deg)
     heel_off_load = k_ankle * max(0.0, ankle - neutral) / s["ball_x"]
     return {

@@ -47,8 +47,8 @@ PROVENANCE = {
 }
 
 
-def table(path: Path, t_from_s: float) -> str:
-    run = read_run(path)
+def table(run, t_from_s: float) -> str:
+    """The sinks' table of a read run (`cosim.results.read_run`) after ``t_from_s``."""
     b = run.topics["battery"]
     t = b.t_s
     k0 = int(np.searchsorted(t, t_from_s))
@@ -65,7 +65,7 @@ def table(path: Path, t_from_s: float) -> str:
     rows.append(f"| **battery (chemical)** | **{e_batt / dt:.2f}** | 100 % | |")
     m = run.topics["motors"]
     t_gear = max(m.column(f)[-1] for f in m.select("t_gear_degC"))
-    sc = run.metadata.get("scenario", {}).get("name", path.stem)
+    sc = run.metadata.get("scenario", {}).get("name", run.path.stem)
     return "\n".join(
         [
             f"Scenario `{sc}`, {t[k0]:.0f}-{t[-1]:.0f} s (after the start-up ramp); gear "
@@ -77,13 +77,16 @@ def table(path: Path, t_from_s: float) -> str:
 
 
 def hip_power(run, t_from_s: float, t_to_s: float = float("inf")) -> tuple[dict, float]:
-    """Per hip, the mean positive and negative power of tau_joint * qd [W] over
-    [t_from_s, t_to_s] by support ("single", "double", "swing"; the three partition the
-    samples), and the double-stance share of the time."""
+    """Per hip, the mean positive and negative power of tau_joint * qd [W] over the recorded
+    samples in [t_from_s, t_to_s] by support ("single", "double", "swing": they partition the
+    samples), and the double-stance share of the samples.  Means over samples, not over the
+    time span: an accelerated run's jumps have no samples."""
     j, c = run.topics["joints"], run.topics["contact"]
     t = j.t_s
     sel = (t >= t_from_s) & (t <= t_to_s)
-    dt, span = t[1] - t[0], t[sel][-1] - t[sel][0]
+    n = int(sel.sum())
+    if n == 0:
+        raise ValueError(f"no recorded sample in [{t_from_s}, {t_to_s}] s (run: {t[0]}-{t[-1]} s)")
     loaded = {s: c.column(f"foot_fn_{s}")[sel] > LOADED_N for s in ("l", "r")}
     both = loaded["l"] & loaded["r"]
     out = {}
@@ -91,8 +94,7 @@ def hip_power(run, t_from_s: float, t_to_s: float = float("inf")) -> tuple[dict,
         p = (j.column(f"tau_joint_hip_{s}") * j.column(f"qd_hip_{s}"))[sel]
         masks = {"single": loaded[s] & ~both, "double": both, "swing": ~loaded[s]}
         out[s] = {
-            k: (p[m & (p > 0.0)].sum() * dt / span, p[m & (p < 0.0)].sum() * dt / span)
-            for k, m in masks.items()
+            k: (p[m & (p > 0.0)].sum() / n, p[m & (p < 0.0)].sum() / n) for k, m in masks.items()
         }
     return out, float(both.mean())
 
@@ -139,8 +141,8 @@ def main() -> None:
             raise SystemExit(2) from None
     out = Path(tempfile.mkdtemp(prefix="exocosim_energy_")) / "run.mcap"
     run_scenario(sc, out, progress=False)
-    text = table(out, args.t_from)
     run = read_run(out)
+    text = table(run, args.t_from)
     if "contact" in run.topics:  # a rig with feet on a belt or floor (LIPE)
         text += "\n\n" + hip_work(run, args.t_from)
     print(text)

@@ -266,8 +266,9 @@ def test_a_check_names_a_port_not_a_prefix(quick_run):
 
 def test_the_hip_work_split_matches_the_online_cycle_power(quick_run, bench_script):
     # bench/energy_table.py: single stance, double stance and swing partition the recorded
-    # samples (100 Hz); their net equals the cycles' mean power (cosim/cycle_metrics.py, every
-    # 1 ms step) over the same cycles, to the sampling's error (a cycle's power peaks at 85 W)
+    # samples (100 Hz), so their parts add up to the mean of tau * qd over every sample; that
+    # equals the cycles' mean power (cosim/cycle_metrics.py, every 1 ms step) over the same
+    # cycles to the sampling's error (a cycle's power peaks at 85 W)
     _, _, run = quick_run
     bench = bench_script("energy_table")
     cycles = [c for _, c in run.json["/cycles"] if c["t_start_s"] >= 2.0]
@@ -275,10 +276,15 @@ def test_the_hip_work_split_matches_the_online_cycle_power(quick_run, bench_scri
     t0, t1 = cycles[0]["t_start_s"], cycles[-1]["t_end_s"]
     power, double = bench.hip_power(run, t0, t1)
     assert 0.2 < double < 0.5  # the rear foot rides the belt before the front one lands
+    j = run.topics["joints"]
+    sel = (j.t_s >= t0) & (j.t_s <= t1)
     for s, parts in power.items():
-        assert all(pos >= 0.0 >= neg for pos, neg in parts.values())
         net = sum(pos + neg for pos, neg in parts.values())
+        every = float(np.mean((j.column(f"tau_joint_hip_{s}") * j.column(f"qd_hip_{s}"))[sel]))
+        assert net == pytest.approx(every, rel=1e-9, abs=1e-12), (s, net, every)
+        # the belt turns the locked stance leg, the hip holds it back; the swing is driven
+        assert sum(parts["single"]) < 0.0 < sum(parts["swing"]), (s, parts)
         online = sum(c["mean_power_W"][f"hip_{s}"] * c["stride_time_s"] for c in cycles)
         online /= sum(c["stride_time_s"] for c in cycles)
-        # measured: 0.83 / 1.00 W sampled against 0.95 / 0.99 W online; a dropped part ~2 W
+        # measured: 0.83 / 1.00 W sampled against 0.95 / 0.99 W online
         assert net == pytest.approx(online, abs=0.2), (s, net, online)

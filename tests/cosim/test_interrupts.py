@@ -129,11 +129,12 @@ def test_signals_at_random_instants(tmp_path):
     one, which would end pytest itself."""
     rng = random.Random(20261225)
     late: list[int] = []
-    old = {
-        s: signal.signal(s, lambda n, _f: late.append(n)) for s in (signal.SIGINT, signal.SIGTERM)
-    }
+    old: dict = {}
+    th = None
     interrupted = 0
     try:
+        for s in (signal.SIGINT, signal.SIGTERM):
+            old[s] = signal.signal(s, lambda n, _f: late.append(n))
         for i in range(20):
             signum = rng.choice((signal.SIGINT, signal.SIGTERM))
             delay = rng.uniform(0.0, 0.4)
@@ -143,22 +144,26 @@ def test_signals_at_random_instants(tmp_path):
             master.step_hooks.append(lambda t, s=started: s.set())
 
             def send(s=signum, d=delay, ev=started):
-                ev.wait(30.0)
-                time.sleep(d)
-                os.kill(os.getpid(), s)
+                if ev.wait(30.0):  # no signal for a run that never stepped
+                    time.sleep(d)
+                    os.kill(os.getpid(), s)
 
             th = threading.Thread(target=send)
             th.start()
             result = master.run(progress=False)
             th.join()
-            if result.status == "completed":  # the signal came after the last step
+            if result.status == "completed":  # the signal came after the last step:
+                # in the run's close (the master's handler: result.signum) or after it (ours)
                 time.sleep(0.05)
-                assert late.pop() == signum, (i, delay)
+                got = late.pop() if late else result.signum
+                assert got == signum, (i, delay)
                 continue
             assert (result.status, result.signum) == ("interrupted", signum), (i, delay)
             assert_interrupted(path, signum)
             interrupted += 1
     finally:
+        if th is not None:
+            th.join()  # its signal must meet our handler, whatever ended the loop
         for s, h in old.items():
             signal.signal(s, h)
     assert not late and interrupted >= 15
