@@ -94,10 +94,9 @@ def _run(job: tuple) -> dict:
     sc = load_scenario(PROJECT_ROOT / "scenarios" / f"{name}.yaml")
     params = {**sc.controller.parameters, **ctl}
     ctrl = sc.controller.model_copy(update={"parameters": params})
-    upd = {"controller": ctrl, "duration_s": seconds}
-    if wearer_kg is not None:
-        upd["wearer"] = sc.body.model_copy(update={"mass_kg": wearer_kg})
-    sc = sc.model_copy(update=upd)
+    sc = sc.model_copy(update={"controller": ctrl, "duration_s": seconds})
+    if wearer_kg is not None:  # validated as the file would be (the 50-100 kg range)
+        sc = sc.with_settings({"wearer.mass_kg": wearer_kg}, origin="--wearer-kg")
     path = Path(out_dir) / f"{name}.mcap"
     res = Master(sc, result_path=path).run(progress=False)
     r = read_run(path)

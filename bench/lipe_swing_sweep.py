@@ -29,6 +29,9 @@ from pathlib import Path
 
 from lipe_walk_robustness import COLUMNS, WALK  # bench/ (scripts run from bench/)
 
+from cosim.scenario import load_scenario
+from exocore.errors import ConfigError
+
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIO = ROOT / "scenarios" / "lipe_treadmill_quick.yaml"
 
@@ -40,29 +43,18 @@ def gait_of(a_deg: float, swing_s: float, speed_mps: float = 0.6, leg_m: float =
     return {"gait.cadence_spm": 120.0 / period, "gait.stance_fraction": stance_s / period}
 
 
-def parse_case(text: str) -> tuple[str, dict]:
-    import yaml
-
-    name, *pairs = text.split(";")
-    settings = {}
-    for pair in pairs:
-        key, sep, value = pair.partition("=")
-        if not sep:
-            raise SystemExit(f"{text!r}: {pair!r} is not KEY=VALUE")
-        settings[key.strip()] = yaml.safe_load(value)
-    return name, settings
-
-
-def run_case(job: tuple[str, dict, float, float]) -> tuple[str, dict]:
+def run_case(job: tuple[str, dict, list[str], float, float]) -> tuple[str, dict]:
     """One run in a fresh process: (name, {"envelope": ..., "checks": ..., "status": ...})."""
-    name, settings, seconds, after_s = job
+    name, base, pairs, seconds, after_s = job
     sys.path.insert(0, str(ROOT / "bench"))
     from lipe_motor_envelope import envelope
 
     from cosim.master import run_scenario
     from cosim.scenario import load_scenario
 
-    sc = load_scenario(SCENARIO).with_settings({"duration_s": seconds, **settings})
+    # the case's own KEY=VALUE settings after the --gait ones: they win
+    sc = load_scenario(SCENARIO).with_settings({"duration_s": seconds, **base})
+    sc = sc.with_settings(pairs)
     out = Path(tempfile.mkdtemp(prefix="exocosim_swing_")) / "run.mcap"
     result = run_scenario(sc, out, progress=False)
     got = {v.name: (float(v.value), bool(v.passed)) for v in result.verdicts}
@@ -103,10 +95,16 @@ def main() -> None:
     ap.add_argument("--gait", nargs=2, type=float, metavar=("A_DEG", "SWING_S"))
     args = ap.parse_args()
     base = gait_of(*args.gait) if args.gait else {}
+    sc = load_scenario(SCENARIO)
     jobs = []
     for text in args.cases:
-        name, settings = parse_case(text)
-        jobs.append((name, {**base, **settings}, args.seconds, args.after))
+        name, *pairs = text.split(";")
+        try:  # a bad case is named before any run starts
+            sc.with_settings(pairs, origin=f"case {name!r}:")
+        except ConfigError as err:
+            print(f"lipe_swing_sweep: {err}", file=sys.stderr)
+            raise SystemExit(2) from None
+        jobs.append((name, base, pairs, args.seconds, args.after))
     head = ["case", "outside L [%]", "outside R [%]", "worst [rad/s]", "at [N m]", "margin [V]"]
     head += [label for _, label, _ in COLUMNS] + ["walks"]
     print("| " + " | ".join(head) + " |")
