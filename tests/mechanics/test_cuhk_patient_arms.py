@@ -2,15 +2,12 @@
 clock is the odom controller's timing, its COM law pushes as documented, and inside the
 model it reproduces the stand-alone harness (bench/cuhk_exo_walk.py) exactly."""
 
-import importlib.util
 import math
-import sys
 from types import SimpleNamespace
 
 import pytest
 
 from controller.odom import Odom, OdomParams, offline_reference
-from cosim.scenario import PROJECT_ROOT
 from mechanics.cuhk_exo import CuhkExo, CuhkExoParams
 from mechanics.patient_arms import DLSP, GaitClock, PatientArmParams, PatientArms
 
@@ -102,19 +99,14 @@ def test_cuhk_arm_params_are_checked():
         PatientArmParams(min_push_fraction=0.5)
 
 
-def test_cuhk_arms_in_the_model_reproduce_the_harness():
+def test_cuhk_arms_in_the_model_reproduce_the_harness(bench_script):
     """3.6 s (start ramp, first step, the first crutch lift-off at 3.24 s): the model with its
     arms in their old form (the controller's clock, no trunk hold, DLSP target 25 %) and the
     odom Python reference = bench/cuhk_exo_walk.py's best command."""
     import dataclasses
 
     seconds = 3.6
-    spec = importlib.util.spec_from_file_location(
-        "cuhk_exo_walk", PROJECT_ROOT / "bench" / "cuhk_exo_walk.py"
-    )
-    walk = importlib.util.module_from_spec(spec)
-    sys.modules["cuhk_exo_walk"] = walk
-    spec.loader.exec_module(walk)
+    walk = bench_script("cuhk_exo_walk")
     arm = walk.ArmParams(axial="force", shoulder="pin", com_law=(6000.0, 1500.0, 0.36, 0.25))
     trace = []
     walk.run(arm, OdomParams(), seconds, verbose=False, trace=trace)
